@@ -1,0 +1,15 @@
+#pragma once
+/// Each `macsi` subcommand lives in its own file and registers itself here. A command's
+/// callback throws macsi::Error on bad input; main() prints it as one line and exits 1.
+/// `macsi bench <what>` subcommands register on the `bench` app passed to them.
+
+#include <CLI/CLI.hpp>
+
+namespace macsi::apps {
+
+// Subcommands (one line each).
+
+/// Benchmarks: each adds one subcommand to `macsi bench`.
+// (one line each)
+
+}  // namespace macsi::apps

@@ -1,0 +1,45 @@
+// The macsi command line: one composition root per subcommand.
+#include <malloc.h>
+
+#include <cstdio>
+#include <exception>
+
+#include <spdlog/spdlog.h>
+
+#include "macsi/apps/commands.h"
+#include "macsi/common/error.h"
+
+int main(int argc, char** argv) {
+  // Keep freed heap in the process: returning it to the OS made long runs several times
+  // slower in image processing loops.
+  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+  mallopt(M_MMAP_THRESHOLD, 64 * 1024 * 1024);
+
+  CLI::App app{
+      "macsi: active object learning (MACSi architecture, SGIM-ACTS curiosity) on a simulated "
+      "humanoid at a table with an RGB-D sensor"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "macsi 0.1.0");
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")->capture_default_str();
+  app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(log_level)); });
+
+  // Subcommands, one line each.
+
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print their figures as JSON");
+  bench->require_subcommand(1);
+  // Benchmarks, one line each.
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const macsi::Error& e) {
+    std::fprintf(stderr, "macsi: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "macsi: internal error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
