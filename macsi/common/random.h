@@ -9,7 +9,11 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <sstream>
+#include <string>
 #include <string_view>
+
+#include "macsi/common/error.h"
 
 namespace macsi {
 
@@ -48,6 +52,25 @@ class Rng {
 
   /// The raw engine, for algorithms that need a URBG (e.g. std::shuffle is not portable: avoid).
   std::mt19937_64& engine() { return engine_; }
+
+  /// The full engine state as text (the standard's operator<< format of mt19937_64), so that a
+  /// run can be saved at a step boundary and resumed bit-identically with SetState().
+  std::string State() const {
+    std::ostringstream os;
+    os << engine_;
+    return os.str();
+  }
+  /// Restores a state written by State(); throws macsi::Error if the text is not such a state.
+  void SetState(std::string_view state) {
+    std::istringstream is{std::string(state)};
+    std::mt19937_64 engine;
+    is >> engine;
+    if (is.fail()) Fail("Rng::SetState: not a mt19937_64 state (", state.size(), " characters)");
+    is >> std::ws;
+    if (!is.eof()) Fail("Rng::SetState: trailing characters after the mt19937_64 state");
+    engine_ = engine;
+  }
+  friend bool operator==(const Rng& a, const Rng& b) { return a.engine_ == b.engine_; }
 
  private:
   static uint64_t SplitMix(uint64_t x) {
