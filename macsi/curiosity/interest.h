@@ -1,0 +1,34 @@
+#pragma once
+/// Interest of a (task, strategy) pair: its local competence progress over a sliding window,
+/// divided by the strategy's cost (the paper's Appendix A), and the rule used while the pair's
+/// history is still shorter than the window.
+
+#include <span>
+
+namespace macsi::curiosity {
+
+/// The Appendix A progress term, without the cost, exactly as printed:
+///   |sum_{j=N-d}^{N-d/2} gamma_j - sum_{j=N-d/2}^{N} gamma_j| / d
+/// with the history gamma_1..gamma_N (1-based, oldest first), both sums inclusive, d = `window`.
+/// Both sums hold gamma_{N-d/2}, which cancels: the formula compares the d/2 oldest with the d/2
+/// newest of the last d + 1 competences. Requires an even window >= 2 and N >= d + 1 (so that
+/// j = N - d >= 1); throws macsi::Error otherwise.
+double WindowProgress(std::span<const double> history, int window);
+
+/// A pair's progress is measurable once its history holds this many competences (a progress is a
+/// difference of competences). Below it, the learner gives the pair the interest of its
+/// UnmeasuredInterest rule instead of Interest().
+inline constexpr int kMinMeasuredSamples = 2;
+
+/// interest(b, sigma) = WindowProgress(R(b, sigma), d) / kappa(sigma), with the small-sample rule
+/// for a history shorter than d + 1:
+/// - N < 2: 0 (nothing measurable; see kMinMeasuredSamples);
+/// - 2 <= N <= d: the history is extended backwards with its first value gamma_1 to d + 1 entries
+///   (the pair is taken to have been at its first measured competence before it was tried: no
+///   progress is assumed that was not observed) and the same formula with the same d is applied.
+///   The result is the progress over the available samples, shrunk in proportion to the missing
+///   ones, on the same scale as a full window; it equals the exact formula from N = d + 1 on.
+/// Requires cost > 0 and finite competences.
+double Interest(std::span<const double> history, int window, double cost);
+
+}  // namespace macsi::curiosity
