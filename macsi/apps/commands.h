@@ -8,6 +8,7 @@
 namespace macsi::apps {
 
 // Subcommands (one line each).
+void AddObjectsCommand(CLI::App& app);
 
 /// Benchmarks: each adds one subcommand to `macsi bench`.
 // (one line each)

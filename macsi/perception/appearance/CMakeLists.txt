@@ -1,0 +1,8 @@
+macsi_cc_library(
+  NAME perception_appearance
+  HDRS appearance_config.h appearance_model.h binary_io.h incremental_dictionary.h inverted_index.h
+       kd_forest.h low_level_features.h mid_features.h object_dataset.h
+  SRCS appearance_config.cc appearance_model.cc incremental_dictionary.cc inverted_index.cc
+       kd_forest.cc low_level_features.cc mid_features.cc object_dataset.cc
+  DEPS macsi::common macsi::opencv nlohmann_json::nlohmann_json
+)

@@ -1,0 +1,117 @@
+#pragma once
+/// Configuration of the appearance module (low-level features, mid-features, incremental
+/// dictionaries, views and recognition). One default configuration serves every dataset and
+/// experiment; the YAML form is read by ReadAppearanceConfig and written by
+/// AppearanceConfigToYaml (unknown keys are an error).
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "macsi/common/yaml_reader.h"
+
+namespace macsi::appearance {
+
+/// Keypoint detector and descriptor.
+enum class KeypointType : uint8_t {
+  kSift = 0,  ///< OpenCV SIFT, RootSIFT-normalised 128-D descriptors (the default)
+  kOrb = 1,   ///< OpenCV ORB, 256-bit descriptors stored as 0/1 floats (L2² = Hamming)
+};
+
+/// "sift" or "orb"; throws macsi::Error naming the accepted values otherwise.
+KeypointType ParseKeypointType(const std::string& name);
+std::string KeypointTypeName(KeypointType type);
+
+/// Where the object is cut out of the input image before feature extraction.
+struct CropConfig {
+  int size_px = 128;   ///< the mask's bounding box is rescaled so its longer side has this size, pixels
+  int margin_px = 4;   ///< border added around the bounding box before rescaling, pixels of the input
+  int mask_dilation_px = 2;  ///< features up to this distance outside the mask still count, crop pixels
+  /// With depth, mask pixels farther than this from the mask's median depth are dropped (the
+  /// background seen through a loose mask), metres; 0 disables.
+  double max_depth_deviation_m = 0.2;
+};
+
+/// Keypoints (the paper's SURF points; SIFT by default here).
+struct KeypointConfig {
+  KeypointType type = KeypointType::kSift;
+  int max_keypoints = 250;                ///< strongest responses kept per view
+  double sift_contrast_threshold = 0.02;  ///< OpenCV SIFT contrastThreshold
+  double sift_edge_threshold = 10;        ///< OpenCV SIFT edgeThreshold
+  int orb_fast_threshold = 10;            ///< OpenCV ORB fastThreshold
+  double orb_upscale = 2.0;               ///< ORB runs on the crop enlarged by this factor
+};
+
+/// Superpixel colour (the paper's second low-level feature).
+struct SuperpixelConfig {
+  bool enabled = true;
+  int num_superpixels = 80;        ///< requested SEEDS superpixels over the whole crop
+  int num_levels = 4;              ///< SEEDS block levels
+  int iterations = 4;              ///< SEEDS pixel-level iterations
+  double min_mask_fraction = 0.5;  ///< a superpixel is kept when this fraction of it is in the mask
+  double min_area_px = 12;         ///< smaller superpixels (crop pixels) are ignored
+};
+
+/// Incremental dictionaries: a descriptor farther than the radius from every word becomes a new
+/// word. The search index is a logarithmic set of randomised k-d forests (see
+/// incremental_dictionary.h).
+struct DictionaryConfig {
+  double sift_word_radius = 0.42;  ///< RootSIFT L2 distance (unit-norm descriptors)
+  double orb_word_radius = 48;     ///< ORB Hamming distance, bits
+  double colour_word_radius = 7;   ///< CIELab distance (L in 0..100, a and b in -128..127)
+  int linear_block = 128;          ///< words not yet in a k-d forest (scanned linearly) at most
+  int trees = 4;                   ///< randomised k-d trees per forest
+  int max_checks = 48;             ///< leaf points examined per forest and query (approximate search)
+  int leaf_size = 8;               ///< points per k-d leaf
+};
+
+/// Mid-features: pairs and triples of neighbouring low-level features with quantised geometry.
+struct MidFeatureConfig {
+  int keypoint_neighbours = 4;       ///< k nearest keypoints (image distance) paired with each keypoint
+  int triple_neighbours = 3;         ///< triples use pairs among this many nearest neighbours
+  double max_pair_distance_scale = 12;  ///< neighbours farther than this × keypoint scale are ignored
+  int angle_bins = 8;                ///< bins for the neighbour's direction in the keypoint's frame
+  int orientation_bins = 4;          ///< bins for the neighbour's orientation relative to the keypoint
+  int distance_bins = 3;             ///< log-distance bins (distance / keypoint scale)
+  bool colour_pairs = true;          ///< pairs of adjacent superpixels
+  bool colour_triples = true;        ///< triangles of mutually adjacent superpixels
+  int colour_direction_bins = 4;     ///< bins for the direction between superpixel centroids (image frame)
+  bool keypoint_colour_pairs = true; ///< (keypoint word, colour word of the superpixel under it)
+};
+
+/// View and entity recognition.
+struct RecognitionConfig {
+  int query_words = 2;               ///< a query descriptor votes for up to this many nearest words
+  double query_word_slack = 1.15;    ///< ... within this factor of its nearest word's distance
+  double query_radius_factor = 1.5;  ///< ... and within this factor of the dictionary radius
+  bool split_soft_votes = true;      ///< a mid-feature matched by several word combinations shares one vote
+  bool sqrt_counts = true;           ///< TF uses the square root of mid-feature counts (burstiness)
+  double new_view_likelihood = 0.25; ///< learning updates the best view of the label at or above this
+  double unknown_likelihood = 0.02;  ///< below this best likelihood the answer is "unknown"
+  int max_results = 10;              ///< ranked views returned
+  int min_part_features = 12;        ///< double-check: fewer remaining keypoints+superpixels end the split
+  int max_parts = 3;                 ///< double-check: at most this many entities in one region
+};
+
+/// Everything the appearance model needs. Immutable once a model is built (it is stored with the
+/// model file).
+struct AppearanceConfig {
+  CropConfig crop;
+  KeypointConfig keypoints;
+  SuperpixelConfig superpixels;
+  DictionaryConfig dictionary;
+  MidFeatureConfig mid;
+  RecognitionConfig recognition;
+  uint64_t seed = 1;  ///< seeds the randomised k-d trees (results are deterministic in it)
+
+  /// Throws macsi::Error naming the first out-of-range field.
+  void Validate() const;
+};
+
+/// Reads a config from YAML (every key optional; unknown keys are an error).
+AppearanceConfig ReadAppearanceConfig(YamlReader& reader);
+AppearanceConfig LoadAppearanceConfig(const std::filesystem::path& path);
+/// The YAML text of a config (every field), readable by ReadAppearanceConfig.
+std::string AppearanceConfigToYaml(const AppearanceConfig& config);
+
+}  // namespace macsi::appearance

@@ -1,0 +1,546 @@
+#include "macsi/perception/appearance/appearance_model.h"
+
+#include <algorithm>
+#include <cstring>
+#include <map>
+
+#include "macsi/common/error.h"
+#include "macsi/common/file_io.h"
+
+namespace macsi::appearance {
+
+namespace {
+
+constexpr char kMagic[8] = {'M', 'A', 'C', 'S', 'I', 'A', 'P', 'M'};
+constexpr uint32_t kFormatVersion = 1;
+
+uint64_t Fnv1a(std::string_view bytes) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+// Sparse counts from (word, weight) contributions.
+SparseCounts ToSparse(const std::map<uint32_t, float>& acc) {
+  return SparseCounts(acc.begin(), acc.end());
+}
+
+// The mid-feature occurrences come in runs that share kind and members (one geometric instance,
+// several word combinations with soft assignment): calls f(begin, end) for each run.
+template <typename F>
+void ForEachInstance(const std::vector<MidFeature>& mids, F&& f) {
+  size_t b = 0;
+  while (b < mids.size()) {
+    size_t e = b + 1;
+    while (e < mids.size() && mids[e].kind == mids[b].kind && mids[e].members == mids[b].members) ++e;
+    f(b, e);
+    b = e;
+  }
+}
+
+}  // namespace
+
+AppearanceModel::AppearanceModel(AppearanceConfig config)
+    : config_((config.Validate(), config)),
+      keypoint_words_(DescriptorDim(config_.keypoints.type),
+                      config_.keypoints.type == KeypointType::kOrb
+                          ? std::sqrt(config_.dictionary.orb_word_radius)
+                          : config_.dictionary.sift_word_radius,
+                      config_.dictionary, Rng::Stream(config_.seed, "keypoint_words").NextU64()),
+      colour_words_(3, config_.dictionary.colour_word_radius, config_.dictionary,
+                    Rng::Stream(config_.seed, "colour_words").NextU64()),
+      index_(config_.recognition.sqrt_counts) {}
+
+LowLevelFeatures AppearanceModel::Extract(const AppearanceInput& input) const {
+  return ExtractLowLevelFeatures(input, config_);
+}
+
+FeatureWords AppearanceModel::QueryWords(const LowLevelFeatures& f) const {
+  const RecognitionConfig& rc = config_.recognition;
+  FeatureWords w;
+  auto pick = [&](const IncrementalDictionary& dict, const float* d, std::vector<uint32_t>* out) {
+    const std::vector<WordMatch> m = dict.Nearest(d, rc.query_words);
+    if (m.empty()) return;
+    const double limit = std::min(dict.radius() * rc.query_radius_factor, m[0].distance * rc.query_word_slack);
+    for (const WordMatch& wm : m)
+      if (wm.distance <= limit) out->push_back(wm.word);
+  };
+  w.keypoint.resize(f.keypoints.size());
+  if (f.descriptors.cols == keypoint_words_.dim())
+    for (int i = 0; i < f.descriptors.rows; ++i) pick(keypoint_words_, f.descriptors.ptr<float>(i), &w.keypoint[i]);
+  w.superpixel.resize(f.superpixels.size());
+  for (size_t s = 0; s < f.superpixels.size(); ++s)
+    pick(colour_words_, &f.superpixels[s].lab[0], &w.superpixel[s]);
+  return w;
+}
+
+AppearanceModel::Query AppearanceModel::PrepareQuery(const LowLevelFeatures& f) const {
+  Query q;
+  q.mids = ComputeMidFeatures(f, QueryWords(f), config_.mid);
+  q.mid_words.assign(q.mids.size(), -1);
+  std::map<uint32_t, float> acc;
+  ForEachInstance(q.mids, [&](size_t b, size_t e) {
+    int known = 0;
+    for (size_t i = b; i < e; ++i) {
+      auto it = mid_ids_.find(q.mids[i].key);
+      if (it == mid_ids_.end()) continue;
+      q.mid_words[i] = it->second;
+      ++known;
+    }
+    if (known == 0) {
+      q.unknown += 1.f;
+      return;
+    }
+    const float share = config_.recognition.split_soft_votes ? 1.f / known : 1.f;
+    for (size_t i = b; i < e; ++i)
+      if (q.mid_words[i] >= 0) acc[static_cast<uint32_t>(q.mid_words[i])] += share * q.mids[i].weight;
+  });
+  q.counts = ToSparse(acc);
+  return q;
+}
+
+Recognition AppearanceModel::Recognize(const AppearanceInput& input) const {
+  return Recognize(Extract(input));
+}
+
+Recognition AppearanceModel::Recognize(const LowLevelFeatures& features) const {
+  return RecognizeFiltered(features, nullptr);
+}
+
+Recognition AppearanceModel::RecognizeFiltered(const LowLevelFeatures& f,
+                                               const std::function<bool(uint32_t)>& filter) const {
+  Recognition r;
+  r.keypoints = static_cast<int>(f.keypoints.size());
+  r.superpixels = static_cast<int>(f.superpixels.size());
+  const Query q = PrepareQuery(f);
+  r.mid_features = static_cast<int>(q.mids.size());
+  r.known_mid_features = static_cast<int>(std::count_if(q.mid_words.begin(), q.mid_words.end(),
+                                                        [](int64_t w) { return w >= 0; }));
+  const int max_results = config_.recognition.max_results;
+  // more candidates than returned views, so that the entity ranking sees several per entity
+  const std::vector<ViewScore> scores = index_.Query(q.counts, q.unknown, std::max(50, max_results), filter);
+  std::map<uint32_t, size_t> entity_slot;
+  for (const ViewScore& s : scores) {
+    const ViewRecord& v = views_[s.view];
+    const EntityRecord& e = entities_[v.entity];
+    if (static_cast<int>(r.views.size()) < max_results)
+      r.views.push_back({s.view, v.entity, e.label, s.score, EntityViews(v.entity)});
+    if (!entity_slot.count(v.entity)) {
+      entity_slot[v.entity] = r.entities.size();
+      r.entities.push_back({v.entity, e.label, s.score, EntityViews(v.entity)});
+    }
+  }
+  r.unknown = r.views.empty() || r.views[0].likelihood < config_.recognition.unknown_likelihood;
+  return r;
+}
+
+LearnOutcome AppearanceModel::Learn(const AppearanceInput& input, std::string_view label) {
+  return Learn(Extract(input), label);
+}
+
+LearnOutcome AppearanceModel::Learn(const LowLevelFeatures& f, std::string_view label) {
+  LearnOutcome out;
+  out.features = f.num_features();
+  if (f.descriptors.rows > 0 && f.descriptors.cols != keypoint_words_.dim())
+    Fail("appearance learning: descriptors of length ", f.descriptors.cols, " but the model uses ",
+         KeypointTypeName(config_.keypoints.type), " (", keypoint_words_.dim(), ")");
+
+  // which view to update, decided with the words known before learning
+  const double threshold = config_.recognition.new_view_likelihood;
+  int64_t entity = label.empty() ? -1 : FindEntity(label);
+  int64_t target_view = -1;
+  if (entity >= 0) {
+    const uint32_t e = static_cast<uint32_t>(entity);
+    const Recognition own = RecognizeFiltered(f, [&](uint32_t v) { return views_[v].entity == e; });
+    if (!own.views.empty()) {
+      out.likelihood = own.views[0].likelihood;
+      if (own.views[0].likelihood >= threshold) target_view = own.views[0].view;
+    }
+  } else if (label.empty()) {
+    const Recognition r = Recognize(f);
+    if (!r.unknown) {
+      entity = r.views[0].entity;
+      out.likelihood = r.views[0].likelihood;
+      if (r.views[0].likelihood >= threshold) target_view = r.views[0].view;
+    }
+  }
+
+  // quantise with word creation
+  FeatureWords words;
+  words.keypoint.resize(f.keypoints.size());
+  for (int i = 0; i < f.descriptors.rows; ++i) {
+    bool created = false;
+    words.keypoint[i] = {keypoint_words_.Learn(f.descriptors.ptr<float>(i), &created)};
+    out.new_keypoint_words += created;
+  }
+  words.superpixel.resize(f.superpixels.size());
+  for (size_t s = 0; s < f.superpixels.size(); ++s) {
+    bool created = false;
+    words.superpixel[s] = {colour_words_.Learn(&f.superpixels[s].lab[0], &created)};
+    out.new_colour_words += created;
+  }
+  std::map<uint32_t, float> acc;
+  for (const MidFeature& m : ComputeMidFeatures(f, words, config_.mid)) {
+    auto [it, inserted] = mid_ids_.try_emplace(m.key, static_cast<uint32_t>(mid_keys_.size()));
+    if (inserted) {
+      mid_keys_.push_back(m.key);
+      ++out.new_mid_words;
+    }
+    acc[it->second] += m.weight;
+  }
+  if (acc.empty()) return out;  // nothing to describe a view with
+
+  if (entity < 0) {
+    entity = static_cast<int64_t>(entities_.size());
+    EntityRecord rec;
+    rec.label = label.empty() ? "entity_" + std::to_string(entity) : std::string(label);
+    rec.alive = true;
+    entities_.push_back(std::move(rec));
+    out.new_entity = true;
+  }
+  const uint32_t e = static_cast<uint32_t>(entity);
+  const SparseCounts counts = ToSparse(acc);
+  uint32_t view;
+  if (target_view >= 0) {
+    view = static_cast<uint32_t>(target_view);
+    index_.Accumulate(view, counts);
+  } else {
+    view = static_cast<uint32_t>(views_.size());
+    views_.push_back({e, 0, true});
+    index_.AddView(view, counts);
+    out.new_view = true;
+  }
+  views_[view].observations += 1;
+  auto& vc = entities_[e].view_counts;
+  auto it = std::find_if(vc.begin(), vc.end(), [&](const auto& p) { return p.first == view; });
+  if (it == vc.end()) vc.push_back({view, 1});
+  else it->second += 1;
+  index_.Refresh();
+
+  out.learned = true;
+  out.view = view;
+  out.entity = e;
+  out.label = entities_[e].label;
+  return out;
+}
+
+void AppearanceModel::ExplainedBy(const LowLevelFeatures& f, const Query& q, uint32_t entity,
+                                  std::vector<bool>* keypoints, std::vector<bool>* superpixels) const {
+  const int nk = static_cast<int>(f.keypoints.size());
+  std::vector<int> total(f.num_features(), 0), explained(f.num_features(), 0);
+  const auto& vc = entities_[entity].view_counts;
+  ForEachInstance(q.mids, [&](size_t b, size_t e) {
+    bool hit = false;
+    for (size_t i = b; i < e && !hit; ++i) {
+      if (q.mid_words[i] < 0) continue;
+      for (const auto& [view, count] : vc)
+        if (index_.ViewHasWord(view, static_cast<uint32_t>(q.mid_words[i]))) {
+          hit = true;
+          break;
+        }
+    }
+    for (int32_t m : q.mids[b].members) {
+      if (m < 0) continue;
+      ++total[m];
+      if (hit) ++explained[m];
+    }
+  });
+  keypoints->assign(f.keypoints.size(), false);
+  superpixels->assign(f.superpixels.size(), false);
+  // a feature is explained when at least half of the mid-features it takes part in are
+  for (int i = 0; i < f.num_features(); ++i) {
+    const bool x = total[i] > 0 && 2 * explained[i] >= total[i];
+    if (i < nk) (*keypoints)[i] = x;
+    else (*superpixels)[i - nk] = x;
+  }
+}
+
+ConnectedRecognition AppearanceModel::RecognizeConnected(const ConnectedInput& in) const {
+  ConnectedRecognition out;
+  cv::Mat region = in.region_mask.empty() ? cv::Mat() : in.region_mask.clone();
+  if (!region.empty() && !in.hand_mask.empty()) {
+    if (in.hand_mask.size() != region.size() || in.hand_mask.type() != CV_8UC1)
+      Fail("connected input: hand mask must be CV_8UC1 of the region mask's size");
+    region |= in.hand_mask;
+  }
+  const LowLevelFeatures f = Extract({in.bgr, region, in.depth});
+  auto add_part = [&](const LowLevelFeatures& part, bool hand) {
+    RegionPart p;
+    p.hand = hand;
+    p.keypoints = static_cast<int>(part.keypoints.size());
+    p.superpixels = static_cast<int>(part.superpixels.size());
+    p.recognition = Recognize(part);
+    out.parts.push_back(std::move(p));
+  };
+
+  if (!in.hand_mask.empty()) {
+    const LowLevelFeatures object = SelectByMask(f, in.hand_mask, false);
+    const LowLevelFeatures hand = SelectByMask(f, in.hand_mask, true);
+    if (object.num_features() > 0) add_part(object, false);
+    if (hand.num_features() > 0) add_part(hand, true);
+    return out;
+  }
+
+  // explain away: recognise, remove what the best entity's views explain, recognise the rest
+  LowLevelFeatures rest = f;
+  std::vector<uint32_t> found;
+  for (int part = 0; part < config_.recognition.max_parts; ++part) {
+    if (part > 0 && rest.num_features() < config_.recognition.min_part_features) break;
+    const Recognition r = RecognizeFiltered(rest, [&](uint32_t v) {
+      return std::find(found.begin(), found.end(), views_[v].entity) == found.end();
+    });
+    if (r.unknown && part > 0) break;
+    RegionPart p;
+    p.keypoints = static_cast<int>(rest.keypoints.size());
+    p.superpixels = static_cast<int>(rest.superpixels.size());
+    p.recognition = r;
+    if (r.unknown) {
+      out.parts.push_back(std::move(p));
+      break;
+    }
+    const uint32_t entity = r.views[0].entity;
+    found.push_back(entity);
+    std::vector<bool> kp, sp;
+    ExplainedBy(rest, PrepareQuery(rest), entity, &kp, &sp);
+    std::vector<bool> keep_kp(kp.size()), keep_sp(sp.size()), mine_kp(kp.size()), mine_sp(sp.size());
+    for (size_t i = 0; i < kp.size(); ++i) keep_kp[i] = !kp[i], mine_kp[i] = kp[i];
+    for (size_t i = 0; i < sp.size(); ++i) keep_sp[i] = !sp[i], mine_sp[i] = sp[i];
+    const LowLevelFeatures mine = SelectFeatures(rest, mine_kp, mine_sp);
+    p.keypoints = static_cast<int>(mine.keypoints.size());
+    p.superpixels = static_cast<int>(mine.superpixels.size());
+    out.parts.push_back(std::move(p));
+    rest = SelectFeatures(rest, keep_kp, keep_sp);
+  }
+  return out;
+}
+
+ConnectedLearnOutcome AppearanceModel::LearnConnected(const ConnectedInput& in, std::string_view object_label,
+                                                      std::string_view hand_label, bool learn_hand) {
+  if (object_label.empty()) Fail("connected learning: the object needs a label");
+  ConnectedLearnOutcome out;
+  cv::Mat region = in.region_mask.empty() ? cv::Mat() : in.region_mask.clone();
+  if (!region.empty() && !in.hand_mask.empty()) {
+    if (in.hand_mask.size() != region.size() || in.hand_mask.type() != CV_8UC1)
+      Fail("connected input: hand mask must be CV_8UC1 of the region mask's size");
+    region |= in.hand_mask;
+  }
+  const LowLevelFeatures f = Extract({in.bgr, region, in.depth});
+
+  // hand features: on the hand mask, or explained by the hand's known views
+  std::vector<bool> hand_kp(f.keypoints.size(), false), hand_sp(f.superpixels.size(), false);
+  if (!in.hand_mask.empty()) {
+    auto on = [&](float x, float y) {
+      const int ix = static_cast<int>(std::lround(x)), iy = static_cast<int>(std::lround(y));
+      return ix >= 0 && iy >= 0 && ix < in.hand_mask.cols && iy < in.hand_mask.rows &&
+             in.hand_mask.at<uint8_t>(iy, ix) != 0;
+    };
+    for (size_t i = 0; i < f.keypoints.size(); ++i) hand_kp[i] = on(f.keypoints[i].x, f.keypoints[i].y);
+    for (size_t s = 0; s < f.superpixels.size(); ++s) hand_sp[s] = on(f.superpixels[s].x, f.superpixels[s].y);
+  }
+  const int64_t hand_entity = hand_label.empty() ? -1 : FindEntity(hand_label);
+  if (hand_entity >= 0) {
+    std::vector<bool> kp, sp;
+    ExplainedBy(f, PrepareQuery(f), static_cast<uint32_t>(hand_entity), &kp, &sp);
+    for (size_t i = 0; i < kp.size(); ++i) hand_kp[i] = hand_kp[i] || kp[i];
+    for (size_t s = 0; s < sp.size(); ++s) hand_sp[s] = hand_sp[s] || sp[s];
+  }
+  std::vector<bool> obj_kp(hand_kp.size()), obj_sp(hand_sp.size());
+  for (size_t i = 0; i < hand_kp.size(); ++i) obj_kp[i] = !hand_kp[i];
+  for (size_t s = 0; s < hand_sp.size(); ++s) obj_sp[s] = !hand_sp[s];
+  const LowLevelFeatures object = SelectFeatures(f, obj_kp, obj_sp);
+  const LowLevelFeatures hand = SelectFeatures(f, hand_kp, hand_sp);
+  out.object_features = object.num_features();
+  out.hand_features = hand.num_features();
+  out.object = Learn(object, object_label);
+  if (learn_hand && !hand_label.empty() && hand.num_features() > 0) {
+    out.hand = Learn(hand, hand_label);
+    out.hand_learned = out.hand.learned;
+  }
+  return out;
+}
+
+int64_t AppearanceModel::FindEntity(std::string_view label) const {
+  for (size_t e = 0; e < entities_.size(); ++e)
+    if (entities_[e].alive && entities_[e].label == label) return static_cast<int64_t>(e);
+  return -1;
+}
+
+int AppearanceModel::EntityViews(uint32_t entity) const {
+  return static_cast<int>(entities_[entity].view_counts.size());
+}
+
+bool AppearanceModel::Forget(std::string_view label) {
+  const int64_t e = FindEntity(label);
+  if (e < 0) return false;
+  std::vector<uint32_t> drop;
+  for (const auto& [view, count] : entities_[e].view_counts) {
+    drop.push_back(view);
+    views_[view] = ViewRecord{};
+  }
+  index_.RemoveViews(drop);
+  index_.Refresh();
+  entities_[e] = EntityRecord{};
+  return true;
+}
+
+std::vector<std::string> AppearanceModel::Labels() const {
+  std::vector<std::string> out;
+  for (const EntityRecord& e : entities_)
+    if (e.alive) out.push_back(e.label);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+int AppearanceModel::ViewsOfLabel(std::string_view label) const {
+  const int64_t e = FindEntity(label);
+  return e < 0 ? 0 : EntityViews(static_cast<uint32_t>(e));
+}
+
+ModelStats AppearanceModel::Stats() const {
+  ModelStats s;
+  s.views = index_.num_views();
+  s.entities = static_cast<int>(std::count_if(entities_.begin(), entities_.end(),
+                                              [](const EntityRecord& e) { return e.alive; }));
+  s.keypoint_words = keypoint_words_.size();
+  s.colour_words = colour_words_.size();
+  s.mid_words = static_cast<uint32_t>(mid_keys_.size());
+  s.learned_keypoint_descriptors = keypoint_words_.learned_descriptors();
+  s.learned_colours = colour_words_.learned_descriptors();
+  s.postings = index_.num_postings();
+  // hash map: buckets plus one node (key, value, next pointer, cached hash) per entry
+  const size_t map_bytes = mid_ids_.bucket_count() * sizeof(void*) + mid_ids_.size() * 32;
+  size_t entity_bytes = entities_.capacity() * sizeof(EntityRecord);
+  for (const EntityRecord& e : entities_)
+    entity_bytes += e.label.capacity() + e.view_counts.capacity() * sizeof(e.view_counts[0]);
+  s.memory_bytes = keypoint_words_.MemoryBytes() + colour_words_.MemoryBytes() + index_.MemoryBytes() +
+                   map_bytes + mid_keys_.capacity() * sizeof(uint64_t) +
+                   views_.capacity() * sizeof(ViewRecord) + entity_bytes;
+  return s;
+}
+
+std::string AppearanceModel::Serialize() const {
+  BinaryWriter p;
+  p.PutString(AppearanceConfigToYaml(config_));
+  keypoint_words_.Serialize(p);
+  colour_words_.Serialize(p);
+  p.PutVector(mid_keys_);
+  const std::vector<SparseCounts> counts = index_.AllViewCounts();
+  p.Put<uint32_t>(static_cast<uint32_t>(views_.size()));
+  for (size_t v = 0; v < views_.size(); ++v) {
+    p.Put<uint8_t>(views_[v].alive ? 1 : 0);
+    p.Put<uint32_t>(views_[v].entity);
+    p.Put<uint32_t>(views_[v].observations);
+    const SparseCounts empty;
+    const SparseCounts& c = v < counts.size() ? counts[v] : empty;
+    p.Put<uint32_t>(static_cast<uint32_t>(c.size()));
+    for (const auto& [word, count] : c) {
+      p.Put<uint32_t>(word);
+      p.Put<float>(count);
+    }
+  }
+  p.Put<uint32_t>(static_cast<uint32_t>(entities_.size()));
+  for (const EntityRecord& e : entities_) {
+    p.Put<uint8_t>(e.alive ? 1 : 0);
+    p.PutString(e.label);
+    p.Put<uint32_t>(static_cast<uint32_t>(e.view_counts.size()));
+    for (const auto& [view, count] : e.view_counts) {
+      p.Put<uint32_t>(view);
+      p.Put<uint32_t>(count);
+    }
+  }
+
+  BinaryWriter file;
+  file.PutBytes(kMagic, sizeof(kMagic));
+  file.Put<uint32_t>(kFormatVersion);
+  file.Put<uint64_t>(p.bytes().size());
+  file.Put<uint64_t>(Fnv1a(p.bytes()));
+  file.PutBytes(p.bytes().data(), p.bytes().size());
+  return std::move(file.bytes());
+}
+
+AppearanceModel AppearanceModel::Deserialize(std::string_view bytes, const std::string& context) {
+  BinaryReader header(bytes, context);
+  if (bytes.size() < sizeof(kMagic) || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
+    Fail(context, ": not a macsi appearance model (bad magic number)");
+  for (size_t i = 0; i < sizeof(kMagic); ++i) header.Get<char>("magic number");
+  const uint32_t version = header.Get<uint32_t>("format version");
+  if (version != kFormatVersion)
+    Fail(context, ": appearance model format version ", version, " is not supported (this build reads ",
+         kFormatVersion, ")");
+  const uint64_t size = header.Get<uint64_t>("payload size");
+  const uint64_t checksum = header.Get<uint64_t>("checksum");
+  if (header.remaining() < size)
+    Fail(context, ": truncated model: payload of ", size, " bytes but only ", header.remaining(),
+         " present");
+  if (header.remaining() > size)
+    Fail(context, ": corrupt model: ", header.remaining() - size, " unexpected bytes after the payload");
+  const std::string_view payload = bytes.substr(header.position(), size);
+  if (Fnv1a(payload) != checksum) Fail(context, ": corrupt model: checksum mismatch");
+
+  BinaryReader in(payload, context);
+  const std::string yaml = in.GetString("config");
+  YamlReader yr(LoadYamlString(yaml, context + " (stored config)"), context + " (stored config)");
+  AppearanceModel m(ReadAppearanceConfig(yr));
+  m.keypoint_words_ = IncrementalDictionary::Deserialize(
+      in, m.keypoint_words_.radius(), m.config_.dictionary,
+      Rng::Stream(m.config_.seed, "keypoint_words").NextU64());
+  if (m.keypoint_words_.dim() != DescriptorDim(m.config_.keypoints.type))
+    Fail(context, ": corrupt model: keypoint dictionary dimension ", m.keypoint_words_.dim());
+  m.colour_words_ = IncrementalDictionary::Deserialize(in, m.colour_words_.radius(), m.config_.dictionary,
+                                                       Rng::Stream(m.config_.seed, "colour_words").NextU64());
+  if (m.colour_words_.dim() != 3) Fail(context, ": corrupt model: colour dictionary dimension");
+  m.mid_keys_ = in.GetVector<uint64_t>("mid-feature keys");
+  m.mid_ids_.reserve(m.mid_keys_.size());
+  for (size_t i = 0; i < m.mid_keys_.size(); ++i)
+    if (!m.mid_ids_.emplace(m.mid_keys_[i], static_cast<uint32_t>(i)).second)
+      Fail(context, ": corrupt model: duplicate mid-feature key");
+
+  const uint32_t num_views = in.Get<uint32_t>("view count");
+  in.CheckAtMost(num_views, in.remaining(), "view count");
+  m.views_.resize(num_views);
+  std::vector<SparseCounts> counts(num_views);
+  for (uint32_t v = 0; v < num_views; ++v) {
+    ViewRecord& rec = m.views_[v];
+    rec.alive = in.Get<uint8_t>("view flag") != 0;
+    rec.entity = in.Get<uint32_t>("view entity");
+    rec.observations = in.Get<uint32_t>("view observations");
+    const uint32_t n = in.Get<uint32_t>("view size");
+    in.CheckAtMost(n, in.remaining() / 8, "view size");
+    counts[v].resize(n);
+    for (uint32_t i = 0; i < n; ++i) {
+      const uint32_t word = in.Get<uint32_t>("view word");
+      in.CheckIndex(word, m.mid_keys_.size(), "view word");
+      counts[v][i] = {word, in.Get<float>("view count")};
+    }
+  }
+  const uint32_t num_entities = in.Get<uint32_t>("entity count");
+  in.CheckAtMost(num_entities, in.remaining(), "entity count");
+  m.entities_.resize(num_entities);
+  for (EntityRecord& e : m.entities_) {
+    e.alive = in.Get<uint8_t>("entity flag") != 0;
+    e.label = in.GetString("entity label");
+    const uint32_t n = in.Get<uint32_t>("entity view count");
+    in.CheckAtMost(n, in.remaining() / 8, "entity view count");
+    for (uint32_t i = 0; i < n; ++i) {
+      const uint32_t view = in.Get<uint32_t>("entity view");
+      in.CheckIndex(view, num_views, "entity view");
+      e.view_counts.push_back({view, in.Get<uint32_t>("entity view observations")});
+    }
+  }
+  if (in.remaining() != 0) Fail(context, ": corrupt model: ", in.remaining(), " bytes left over");
+  for (uint32_t v = 0; v < num_views; ++v) {
+    if (!m.views_[v].alive) continue;
+    in.CheckIndex(m.views_[v].entity, num_entities, "view entity");
+    m.index_.AddView(v, counts[v]);
+  }
+  m.index_.Refresh();
+  return m;
+}
+
+void AppearanceModel::Save(const std::filesystem::path& path) const { WriteFileAtomic(path, Serialize()); }
+
+AppearanceModel AppearanceModel::Load(const std::filesystem::path& path) {
+  return Deserialize(ReadFile(path), path.string());
+}
+
+}  // namespace macsi::appearance

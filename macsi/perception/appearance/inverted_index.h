@@ -1,0 +1,81 @@
+#pragma once
+/// The inverted index of views over mid-feature words, scored by TF-IDF (paper §II-D, as in
+/// DBoW2's database): each word lists the views it occurs in with its count there; a query
+/// accumulates, for every view sharing a word with it, the product of their TF-IDF weights, and
+/// the score of a view is the cosine between the two TF-IDF vectors, in [0, 1].
+///
+/// IDF depends on the number of views, so the weights are refreshed explicitly (Refresh) after a
+/// batch of changes; Query is const and reads them as they are.
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <utility>
+#include <vector>
+
+namespace macsi::appearance {
+
+/// Counts of mid-feature words, sorted by word id, ids unique.
+using SparseCounts = std::vector<std::pair<uint32_t, float>>;
+
+struct ViewScore {
+  uint32_t view = 0;
+  float score = 0;  ///< cosine of TF-IDF vectors, [0, 1]
+};
+
+class InvertedIndex {
+ public:
+  /// sqrt_counts: TF is the square root of a count (damps repeated structures).
+  explicit InvertedIndex(bool sqrt_counts = true) : sqrt_counts_(sqrt_counts) {}
+
+  /// Adds a view with a new id (ids index a dense table: keep them small).
+  void AddView(uint32_t view, const SparseCounts& counts);
+  /// Adds counts to an existing view.
+  void Accumulate(uint32_t view, const SparseCounts& counts);
+  /// Removes views and their postings (one pass over the postings).
+  void RemoveViews(const std::vector<uint32_t>& views);
+  bool HasView(uint32_t view) const { return view < views_.size() && views_[view].alive; }
+  /// Whether word occurs in view (binary search in the word's postings).
+  bool ViewHasWord(uint32_t view, uint32_t word) const;
+
+  /// Recomputes IDF for every word and the norm of every view.
+  void Refresh();
+
+  /// The best views for a query, by descending score, at most max_results, scores > 0 only.
+  /// unknown_count: the query's mid-features that are in no dictionary (they weigh in the
+  /// query's norm with the largest IDF, so unfamiliar evidence lowers every score). filter
+  /// (optional) restricts the candidate views.
+  std::vector<ViewScore> Query(const SparseCounts& query, float unknown_count, int max_results,
+                               const std::function<bool(uint32_t)>& filter = nullptr) const;
+
+  /// Every (word, count) of a view, sorted by word (a scan of all postings: for saving).
+  std::vector<SparseCounts> AllViewCounts() const;
+
+  int num_views() const { return num_alive_; }
+  uint32_t view_capacity() const { return static_cast<uint32_t>(views_.size()); }
+  size_t num_postings() const { return num_postings_; }
+  /// Heap memory, bytes.
+  size_t MemoryBytes() const;
+
+ private:
+  struct Posting {
+    uint32_t view;
+    float count;
+  };
+  struct ViewEntry {
+    bool alive = false;
+    float norm = 0;
+  };
+  float Tf(float count) const { return sqrt_counts_ ? std::sqrt(count) : count; }
+  float UnknownIdf() const;
+  void EnsureWord(uint32_t word);
+
+  bool sqrt_counts_;
+  std::vector<std::vector<Posting>> postings_;  // by word, sorted by view
+  std::vector<float> idf_;                      // by word
+  std::vector<ViewEntry> views_;                // by view id
+  int num_alive_ = 0;
+  size_t num_postings_ = 0;
+};
+
+}  // namespace macsi::appearance

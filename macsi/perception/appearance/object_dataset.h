@@ -1,0 +1,83 @@
+#pragma once
+/// Folders of object images for learning and recognition benchmarks, and the benchmark protocol:
+/// learn incrementally, one object at a time, from the training views, then recognise every
+/// other view (the labels serve only to name what is learned and to score the answers).
+///
+/// Layouts:
+///  - coil: files objN__A.png (COIL-20/100: object N, turntable view A, A×5 degrees for COIL-20);
+///    a view trains when A % train_every == 0;
+///  - folders: one subfolder per object; either with train/ and test/ subfolders, or flat, in
+///    which case the i-th image (sorted by name) trains when i % train_every == 0.
+/// Masks: the alpha channel when there is one; otherwise, for coil, the pixels brighter than
+/// the black background; otherwise the whole image.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "macsi/perception/appearance/appearance_config.h"
+
+namespace macsi::appearance {
+
+enum class DatasetLayout { kCoil, kFolders };
+/// "coil" or "folders"; throws macsi::Error otherwise.
+DatasetLayout ParseDatasetLayout(const std::string& name);
+
+struct DatasetImage {
+  std::filesystem::path path;
+  std::string label;   ///< object name (coil: "objN"; folders: the subfolder name)
+  int view_index = -1; ///< coil: A in objN__A.png; folders: position in the object's list
+  bool train = false;
+};
+
+struct ObjectDataset {
+  DatasetLayout layout = DatasetLayout::kCoil;
+  int train_every = 9;
+  std::vector<DatasetImage> images;  ///< grouped by object (objects in natural order), views in order
+  std::vector<std::string> labels;   ///< objects in learning order
+};
+
+/// Lists a dataset; throws macsi::Error when the folder is missing or holds no image.
+/// max_objects > 0 keeps only the first objects (for quick checks).
+ObjectDataset ListObjectDataset(const std::filesystem::path& dir, DatasetLayout layout, int train_every,
+                                int max_objects = 0);
+
+/// Reads an image (grey or colour) and its object mask per the rules above; bgr is CV_8UC3 or
+/// CV_8UC1. Throws macsi::Error when the file cannot be decoded.
+void ReadDatasetImage(const DatasetImage& image, DatasetLayout layout, cv::Mat* bgr, cv::Mat* mask);
+
+/// The mask of an object on a black background: pixels above threshold, holes filled.
+cv::Mat DarkBackgroundMask(const cv::Mat& image, int threshold = 10);
+
+/// Figures of one benchmark run.
+struct BenchResult {
+  double accuracy = 0;
+  double macro_f1 = 0;
+  std::vector<std::pair<std::string, double>> per_object_f1;
+  double unknown_rate = 0;
+  double ms_per_recognition = 0;  ///< median wall time of one Recognize (features to vote), ms
+  double ms_per_learn = 0;        ///< median wall time of one Learn, ms
+  int train_images = 0;
+  int test_images = 0;
+  int views = 0;
+  uint32_t keypoint_words = 0, colour_words = 0, mid_words = 0;
+  uint64_t learned_keypoint_descriptors = 0;
+  double words_per_descriptor = 0;  ///< keypoint words / keypoint descriptors learned
+  size_t memory_bytes = 0;
+  double bytes_per_view = 0;
+  /// coil: (angular distance to the nearest trained view in degrees, test images, accuracy)
+  std::vector<std::tuple<int, int, double>> accuracy_by_angle;
+  std::vector<std::pair<std::string, std::string>> confusions;  ///< (truth, answer) of each error
+};
+
+/// Runs the protocol with a fresh model of config. Each recognition is const and happens after
+/// all learning. degrees_per_view converts coil view indices to angles (5 for COIL-20).
+BenchResult RunObjectBench(const ObjectDataset& dataset, const AppearanceConfig& config,
+                           double degrees_per_view = 5.0);
+
+nlohmann::json BenchResultToJson(const BenchResult& result);
+
+}  // namespace macsi::appearance
