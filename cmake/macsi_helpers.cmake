@@ -36,15 +36,20 @@ function(macsi_cc_test)
   add_executable(${ARG_NAME} ${ARG_SRCS})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} GTest::gmock GTest::gtest_main)
   target_compile_options(${ARG_NAME} PRIVATE ${MACSI_WARNINGS})
+  target_compile_definitions(${ARG_NAME} PRIVATE MACSI_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
   set_target_properties(${ARG_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 600)
   endif()
+  set(props TIMEOUT ${ARG_TIMEOUT}
+            ENVIRONMENT "MACSI_SOURCE_DIR=${PROJECT_SOURCE_DIR};MACSI_SHARED_DATA=${MACSI_SHARED_DATA}")
+  if(ARG_LABELS)
+    list(APPEND props LABELS "${ARG_LABELS}")
+  endif()
   gtest_discover_tests(${ARG_NAME}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     DISCOVERY_MODE PRE_TEST
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}"
-               ENVIRONMENT "MACSI_SOURCE_DIR=${PROJECT_SOURCE_DIR};MACSI_SHARED_DATA=${MACSI_SHARED_DATA}")
+    PROPERTIES ${props})
 endfunction()
 
 function(macsi_cc_benchmark)

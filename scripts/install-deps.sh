@@ -10,7 +10,7 @@ packages=(
   # physics and rendering
   libmujoco-dev libqhull-dev libosmesa6-dev libegl-dev libgl-dev
   # vision and geometry
-  libopencv-dev libopencv-contrib-dev libeigen3-dev
+  libopencv-dev libopencv-contrib-dev libeigen3-dev libtinyxml2-dev
   # configuration, CLI, logging, persistence
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libsqlite3-dev
   # tests and benchmarks

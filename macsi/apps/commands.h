@@ -8,6 +8,8 @@
 namespace macsi::apps {
 
 // Subcommands (one line each).
+void AddCatalogueCommand(CLI::App& app);
+void AddRenderCommand(CLI::App& app);
 void AddObjectsCommand(CLI::App& app);
 
 /// Benchmarks: each adds one subcommand to `macsi bench`.

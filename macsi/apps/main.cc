@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(log_level)); });
 
   // Subcommands, one line each.
+  macsi::apps::AddCatalogueCommand(app);
+  macsi::apps::AddRenderCommand(app);
   macsi::apps::AddObjectsCommand(app);
 
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print their figures as JSON");
