@@ -10,6 +10,6 @@ macsi_cc_library(
 macsi_cc_test(
   NAME curiosity_test
   SRCS test/competence_test.cc test/interest_test.cc test/parameter_space_test.cc
-       test/curiosity_config_test.cc test/learner_test.cc
+       test/curiosity_config_test.cc test/learner_test.cc test/rng_state_test.cc
   DEPS macsi::curiosity
 )

@@ -11,6 +11,7 @@
 
 #include "macsi/common/error.h"
 #include "macsi/common/file_io.h"
+#include "macsi/curiosity/competence.h"
 #include "macsi/curiosity/interest.h"
 
 namespace macsi::curiosity {
@@ -248,6 +249,43 @@ TEST(LearnerTest, InterestsAreTheFormulaOfTheHistories) {
   EXPECT_EQ(learner.steps(), 80);
 }
 
+TEST(LearnerTest, UnmeasuredPairsGetTheMeanOrTheMaxOfTheMeasuredOnes) {
+  for (UnmeasuredInterest rule : {UnmeasuredInterest::kMean, UnmeasuredInterest::kMax}) {
+    CuriosityConfig config;
+    config.unmeasured_interest = rule;
+    SyntheticWorld world(4, 3, [](int task, int strategy, int practice, int) {
+      return 0.2 * (task + 1) * practice - 0.1 * strategy;
+    }, 0.05);
+    CuriosityLearner learner(config, {"a", "b", "c", "d"}, Rng(6));
+    int steps_with_both = 0;
+    for (int step = 0; step < 60; ++step) {
+      Choice c = learner.Choose();
+      learner.Report(c.task, c.strategy, world.Episode(c.task, c.strategy));
+      double sum = 0.0, best = 0.0;
+      int measured = 0;
+      for (const PairInterest& p : learner.Interests()) {
+        EXPECT_EQ(p.measured, p.samples >= kMinMeasuredSamples);
+        if (!p.measured) continue;
+        const double cost = config.strategies[static_cast<size_t>(p.strategy)].cost;
+        EXPECT_DOUBLE_EQ(p.interest, Interest(learner.History(p.task, p.strategy), 4, cost));
+        sum += p.interest;
+        best = measured == 0 ? p.interest : std::max(best, p.interest);
+        ++measured;
+      }
+      const double expected =
+          measured == 0 ? 0.0 : (rule == UnmeasuredInterest::kMax ? best : sum / measured);
+      bool any_unmeasured = false;
+      for (const PairInterest& p : learner.Interests())
+        if (!p.measured) {
+          EXPECT_DOUBLE_EQ(p.interest, expected) << "step " << step;
+          any_unmeasured = true;
+        }
+      steps_with_both += any_unmeasured && measured > 0;
+    }
+    EXPECT_GT(steps_with_both, 5);  // the check above was exercised
+  }
+}
+
 TEST(LearnerTest, EpisodesRecordParametersAndProgress) {
   CuriosityConfig config = OneStrategy();
   config.strategies[0].parameters.continuous = {{"height", 0.05, 0.15}};
@@ -282,6 +320,59 @@ SyntheticWorld NoisyWorld() {
   return SyntheticWorld(5, 3, [](int task, int strategy, int practice, int) {
     return -1.0 + 0.1 * (task + 1) * std::min(practice, 6 + 3 * strategy);
   }, 0.2, 31);
+}
+
+// A synthetic recogniser without images: each object has a number of distinct views; an episode
+// shows a new random view with a probability that depends on the strategy (the caregiver changes
+// the view most often, pushing least); the recogniser ranks the object first when the view is
+// known, else second; the view is learned after recognition. Competence is Appendix A's.
+double ViewWorldShareOnObject(SelectionRule rule, int object, int seeds) {
+  const std::vector<int> views = {2, 3, 1, 4, 10};  // dog, ball, bear, car, cubes
+  const std::vector<double> change = {0.3, 0.7, 0.8};
+  int on_object = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    CuriosityConfig config;
+    config.selection = rule;
+    CuriosityLearner learner(config, {"dog", "ball", "bear", "car", "cubes"},
+                             Rng::Stream(static_cast<uint64_t>(seed), "curiosity"));
+    Rng world(static_cast<uint64_t>(seed) * 7 + 1);
+    std::vector<std::vector<bool>> known(views.size());
+    std::vector<int> shown(views.size());
+    for (size_t b = 0; b < views.size(); ++b) {
+      known[b].assign(static_cast<size_t>(views[b]), false);
+      shown[b] = world.UniformInt(views[b]);
+    }
+    for (int step = 0; step < 75; ++step) {
+      Choice c = learner.Choose();
+      const size_t b = static_cast<size_t>(c.task);
+      if (world.Bernoulli(change[static_cast<size_t>(c.strategy)]))
+        shown[b] = world.UniformInt(views[b]);
+      const int n = static_cast<int>(std::count(known[b].begin(), known[b].end(), true));
+      std::optional<RankedLabel> first, second;
+      if (known[b][static_cast<size_t>(shown[b])]) {
+        first = RankedLabel{learner.task_name(c.task), 0.9, n};
+        second = RankedLabel{"other", 0.3, 1};
+      } else if (n > 0) {
+        first = RankedLabel{"other", 0.4, 1};
+        second = RankedLabel{learner.task_name(c.task), 0.3, n};
+      }
+      const double gamma = Competence(first, second, learner.task_name(c.task)).value;
+      known[b][static_cast<size_t>(shown[b])] = true;
+      learner.Report(c.task, c.strategy, gamma);
+      on_object += c.task == object;
+    }
+  }
+  return on_object / (75.0 * seeds);
+}
+
+TEST(LearnerTest, SpendsMoreTimeThanRandomOnTheObjectWithMostViews) {
+  const double sgim = ViewWorldShareOnObject(SelectionRule::kSgimActs, 4, 100);
+  const double random = ViewWorldShareOnObject(SelectionRule::kRandom, 4, 100);
+  EXPECT_NEAR(random, 0.2, 0.02);
+  EXPECT_GT(sgim, random + 0.04) << "share on the cubes: sgim " << sgim << ", random " << random;
+  // and less than random on the object with a single view
+  EXPECT_LT(ViewWorldShareOnObject(SelectionRule::kSgimActs, 2, 100),
+            ViewWorldShareOnObject(SelectionRule::kRandom, 2, 100));
 }
 
 TEST(LearnerTest, DeterministicGivenTheRng) {
