@@ -67,4 +67,12 @@ CompetenceResult Competence(const std::optional<RankedLabel>& first,
   return {c1, CompetenceCase::kNeither};
 }
 
+CompetenceResult Competence(std::span<const RankedLabel> ranked, std::string_view target_label,
+                            double c1) {
+  std::optional<RankedLabel> first, second;
+  if (ranked.size() >= 1) first = ranked[0];
+  if (ranked.size() >= 2) second = ranked[1];
+  return Competence(first, second, target_label, c1);
+}
+
 }  // namespace macsi::curiosity

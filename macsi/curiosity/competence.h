@@ -4,6 +4,7 @@
 /// *post* and the label the robot asked for.
 
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -50,6 +51,10 @@ struct CompetenceResult {
 /// negative view count, p2 > p1, a second result without a first, or b1 = b2 with n1 != n2.
 CompetenceResult Competence(const std::optional<RankedLabel>& first,
                             const std::optional<RankedLabel>& second, std::string_view target_label,
+                            double c1 = -1.0);
+
+/// The same from the recogniser's whole ranked list (best first): its first two entries, if any.
+CompetenceResult Competence(std::span<const RankedLabel> ranked, std::string_view target_label,
                             double c1 = -1.0);
 
 }  // namespace macsi::curiosity

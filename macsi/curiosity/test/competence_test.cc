@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -94,6 +95,13 @@ TEST(CompetenceTest, RejectsInconsistentInput) {
   EXPECT_THROW(Competence(R("a", 0.6, 2), R("a", 0.5, 3), "a"), Error);  // same label, n1 != n2
   EXPECT_THROW(Competence(R("a", 0.6, 2), std::nullopt, ""), Error);
   EXPECT_THROW(Competence(R("a", 0.6, 2), std::nullopt, "a", nan), Error);
+}
+
+TEST(CompetenceTest, FromARankedList) {
+  std::vector<RankedLabel> ranked = {R("car", 0.8, 3), R("cubes", 0.6, 5), R("cubes", 0.5, 5)};
+  EXPECT_DOUBLE_EQ(Competence(ranked, "cubes").value, 3.0 / 1.8 - 1.0);  // only the top two
+  EXPECT_DOUBLE_EQ(Competence(std::span(ranked).first(1), "car").value, 3 * 0.8 - 1.0);
+  EXPECT_DOUBLE_EQ(Competence(std::span<const RankedLabel>(), "car", -0.5).value, -0.5);
 }
 
 TEST(CompetenceTest, CaseNames) {

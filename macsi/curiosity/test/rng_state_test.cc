@@ -1,6 +1,9 @@
 // The Rng state accessors that the curiosity state relies on (macsi/common/random.h).
 #include "macsi/common/random.h"
 
+#include <string>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "macsi/common/error.h"
