@@ -68,7 +68,8 @@ class CuriosityLearner {
   /// choice has not been reported yet.
   Choice Choose();
 
-  /// Appends `competence` to R(task, strategy) and updates that pair's interest. Must follow
+  /// Appends `competence` to R(task, strategy) and updates the interests (that pair's, and the
+  /// unmeasured pairs' which depend on the measured ones). Must follow
   /// the Choose() that returned this (task, strategy); throws macsi::Error otherwise, or if
   /// the competence is not finite.
   void Report(int task, int strategy, double competence);

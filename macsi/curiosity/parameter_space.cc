@@ -1,5 +1,6 @@
 #include "macsi/curiosity/parameter_space.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
