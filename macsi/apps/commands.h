@@ -13,6 +13,7 @@ void AddRenderCommand(CLI::App& app);
 void AddObjectsCommand(CLI::App& app);
 
 /// Benchmarks: each adds one subcommand to `macsi bench`.
+void AddBenchSim(CLI::App& bench);
 // (one line each)
 
 }  // namespace macsi::apps

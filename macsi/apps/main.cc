@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print their figures as JSON");
   bench->require_subcommand(1);
   // Benchmarks, one line each.
+  macsi::apps::AddBenchSim(*bench);
 
   try {
     app.parse(argc, argv);

@@ -1,6 +1,7 @@
 #include "macsi/sim/world.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <sstream>
@@ -34,6 +35,8 @@ struct World::Impl {
   double time_origin = 0;
   std::vector<uint8_t> rgb_buffer;
   std::vector<float> depth_buffer;
+  std::vector<std::pair<int, internal::PreStepHook>> hooks;
+  int next_hook = 0;
 
   ~Impl() {
     renderer.reset();
@@ -94,6 +97,7 @@ std::string AssembleMjcf(const SceneSpec& scene, const ObjectCatalogue& catalogu
   global->SetAttribute("offwidth", std::max(scene.camera.width, config.head_camera.width));
   global->SetAttribute("offheight", std::max(scene.camera.height, config.head_camera.height));
 
+  int index = 0;
   for (const ObjectPlacement& p : scene.objects) {
     const ObjectSpec& spec = catalogue.Get(p.id);
     tinyxml2::XMLDocument obj;
@@ -107,7 +111,9 @@ std::string AssembleMjcf(const SceneSpec& scene, const ObjectCatalogue& catalogu
     if (!body || !body->Attribute("name") || p.id != body->Attribute("name"))
       Fail("object '", p.id, "': its MJCF must hold one <body name=\"", p.id, "\">");
     auto* b = body->DeepClone(&doc)->ToElement();
-    b->SetAttribute("pos", "0 0 -5");  // placed after compilation
+    // placed after compilation; apart from each other meanwhile (the compiler runs collision
+    // detection at the initial configuration)
+    b->SetAttribute("pos", (std::to_string(10 + index++) + " 0 -3").c_str());
     auto* fj = doc.NewElement("freejoint");
     fj->SetAttribute("name", p.id.c_str());
     b->InsertFirstChild(fj);
@@ -274,6 +280,7 @@ std::unique_ptr<World> World::Create(const SceneSpec& scene, const ObjectCatalog
     d->qpos[o.qpos_adr + 2] += -lo + 0.001;  // 1 mm above the table
   }
   mj_forward(m, d);
+  spdlog::debug("world: {} contacts, {} constraint rows after placement", d->ncon, d->nefc);
 
   // let everything settle; the world's clock starts afterwards
   const int settle_steps = static_cast<int>(std::ceil(config.settle_s / m->opt.timestep));
@@ -283,7 +290,12 @@ std::unique_ptr<World> World::Create(const SceneSpec& scene, const ObjectCatalog
 }
 
 void World::Step(int n) {
-  for (int k = 0; k < n; ++k) mj_step(impl_->m, impl_->d);
+  mjModel* m = impl_->m;
+  mjData* d = impl_->d;
+  for (int k = 0; k < n; ++k) {
+    for (auto& [id, hook] : impl_->hooks) hook(m, d);
+    mj_step(m, d);
+  }
 }
 
 void World::StepFor(double seconds) {
@@ -440,6 +452,17 @@ mjData* MujocoAccess::data(const World& w) { return w.impl_->d; }
 const std::vector<CompiledObject>& MujocoAccess::objects(const World& w) { return w.impl_->objects; }
 int MujocoAccess::ObjectOfBody(const World& w, int body) {
   return body >= 0 && body < static_cast<int>(w.impl_->body_object.size()) ? w.impl_->body_object[body] : -1;
+}
+
+int MujocoAccess::AddPreStepHook(World& w, PreStepHook hook) {
+  const int id = w.impl_->next_hook++;
+  w.impl_->hooks.emplace_back(id, std::move(hook));
+  return id;
+}
+
+void MujocoAccess::RemovePreStepHook(World& w, int id) {
+  auto& hooks = w.impl_->hooks;
+  hooks.erase(std::remove_if(hooks.begin(), hooks.end(), [id](const auto& h) { return h.first == id; }), hooks.end());
 }
 
 cv::Mat MujocoAccess::RenderObjectSegmentation(const World& world, const std::string& camera) {

@@ -4,6 +4,7 @@
 /// Perception, curiosity, action and the experiment loop must not include this header
 /// (test/boundary_test.cc enforces it).
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,12 +28,21 @@ struct CompiledObject {
 
 namespace internal {
 
+/// A low-level controller run before every physics step, whoever steps the world (the robot's
+/// joint and Cartesian controllers, the caregiver's hand trajectory). It writes controls
+/// (ctrl, qfrc_applied, mocap poses, attachments), never object poses.
+using PreStepHook = std::function<void(const mjModel*, mjData*)>;
+
 struct MujocoAccess {
   static mjModel* model(const World& w);
   static mjData* data(const World& w);
   static const std::vector<CompiledObject>& objects(const World& w);
   /// Object index owning a body id, or -1.
   static int ObjectOfBody(const World& w, int body);
+  /// Registers a pre-step controller; returns an id for RemovePreStepHook. Hooks run in the
+  /// order they were added.
+  static int AddPreStepHook(World& w, PreStepHook hook);
+  static void RemovePreStepHook(World& w, int id);
   /// Renders the segmentation of a camera: per pixel (CV_32S) the object index, -1 elsewhere.
   static cv::Mat RenderObjectSegmentation(const World& w, const std::string& camera);
 };
