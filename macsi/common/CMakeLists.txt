@@ -1,6 +1,7 @@
 macsi_cc_library(
   NAME common
   HDRS error.h random.h geometry.h rgbd_frame.h rgbd_source.h proprioception.h file_io.h yaml_reader.h
+       time_observer.h
   SRCS rgbd_frame.cc file_io.cc yaml_reader.cc
   DEPS Eigen3::Eigen macsi::opencv yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog
 )
