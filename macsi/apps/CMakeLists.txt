@@ -12,3 +12,23 @@ foreach(dep sim sim_ground_truth sim_world_query body action caregiver perceptio
 endforeach()
 target_compile_options(macsi PRIVATE ${MACSI_WARNINGS})
 set_target_properties(macsi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Command-line behaviour: bad input gives one precise error line and a non-zero exit code.
+if(MACSI_BUILD_TESTS)
+  set(expect ${CMAKE_CURRENT_SOURCE_DIR}/test/expect_error.sh)
+  set(td ${CMAKE_CURRENT_SOURCE_DIR}/test/testdata)
+  set(cli_out ${PROJECT_BINARY_DIR}/cli_test_out)
+  add_test(NAME cli.unknown_object COMMAND ${expect} "unknown object 'red_beer'.*known objects"
+           $<TARGET_FILE:macsi> render --objects red_beer --out ${cli_out}/a)
+  add_test(NAME cli.malformed_yaml COMMAND ${expect} "malformed_scene.yaml:[0-9]+:[0-9]+: malformed YAML"
+           $<TARGET_FILE:macsi> render --scene ${td}/malformed_scene.yaml --out ${cli_out}/b)
+  add_test(NAME cli.object_inside_another COMMAND ${expect} "'cubes'.*inside object 'red_bear'"
+           $<TARGET_FILE:macsi> render --scene ${td}/overlapping_scene.yaml --out ${cli_out}/c)
+  add_test(NAME cli.unknown_key COMMAND ${expect} "unknown key 'colour'"
+           $<TARGET_FILE:macsi> render --scene ${td}/unknown_key_scene.yaml --out ${cli_out}/d)
+  add_test(NAME cli.missing_scene_file COMMAND ${expect} "scene.*(not exist|No such)"
+           $<TARGET_FILE:macsi> render --scene ${td}/no_such_scene.yaml --out ${cli_out}/e)
+  add_test(NAME cli.render_scene COMMAND $<TARGET_FILE:macsi> render --scene ${td}/good_scene.yaml --out ${cli_out}/f)
+  add_test(NAME cli.help COMMAND $<TARGET_FILE:macsi> --help)
+  set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "render")
+endif()

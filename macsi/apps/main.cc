@@ -19,6 +19,10 @@ int main(int argc, char** argv) {
       "macsi: active object learning (MACSi architecture, SGIM-ACTS curiosity) on a simulated "
       "humanoid at a table with an RGB-D sensor"};
   app.require_subcommand(1);
+  // one line per error, as for every other bad input
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("macsi: error: ") + e.what() + " (see --help)\n";
+  });
   app.set_version_flag("--version", "macsi 0.1.0");
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")->capture_default_str();

@@ -1,0 +1,3 @@
+seed: 1
+objects:
+  - {id: red_bear, position: [0.35, 0.0]
