@@ -6,9 +6,9 @@ find_package(tinyxml2 REQUIRED)
 
 macsi_cc_library(
   NAME sim
-  HDRS catalogue.h scene.h world.h depth_noise.h robot_description.h
+  HDRS catalogue.h scene.h world.h depth_noise.h robot_description.h camera_source.h
        internal/mujoco_access.h internal/offscreen_renderer.h
-  SRCS catalogue.cc scene.cc world.cc depth_noise.cc internal/offscreen_renderer.cc
+  SRCS catalogue.cc scene.cc world.cc depth_noise.cc camera_source.cc internal/offscreen_renderer.cc
   DEPS macsi::common mujoco::mujoco
   PRIVATE_DEPS tinyxml2::tinyxml2 PkgConfig::OSMESA
 )
