@@ -77,9 +77,9 @@ nlohmann::json StatsJson(const AppearanceModel& m) {
 void AddBench(CLI::App& objects) {
   struct Opts {
     std::string dataset, layout = "coil", features, config, out;
-    int train_every = 9, max_objects = 0, threads = 1;
+    int train_every = 9, max_objects = 0, threads = 1, holdout = 0;
     double degrees_per_view = 5;
-    bool quiet = false;
+    bool quiet = false, details = false;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = objects.add_subcommand(
@@ -95,13 +95,21 @@ void AddBench(CLI::App& objects) {
   cmd->add_option("--threads", o->threads, "OpenCV threads (1 = the one-core figures)")->capture_default_str();
   cmd->add_option("--degrees-per-view", o->degrees_per_view, "coil: degrees between view indices")
       ->capture_default_str();
+  cmd->add_option("--holdout-objects", o->holdout,
+                  "Never learn the last N objects; their views measure rejection (right answer: unknown)")
+      ->capture_default_str();
+  cmd->add_flag("--details", o->details, "Keep every test image's ranked views in the JSON (answers)");
   cmd->add_flag("--quiet", o->quiet, "Do not print the JSON");
   cmd->callback([o] {
     cv::setNumThreads(o->threads);
     const AppearanceConfig config = ResolveConfig(o->config, o->features);
     const appearance::ObjectDataset ds = appearance::ListObjectDataset(
         o->dataset, appearance::ParseDatasetLayout(o->layout), o->train_every, o->max_objects);
-    const appearance::BenchResult r = appearance::RunObjectBench(ds, config, o->degrees_per_view);
+    appearance::BenchOptions options;
+    options.degrees_per_view = o->degrees_per_view;
+    options.holdout_objects = o->holdout;
+    options.details = o->details;
+    const appearance::BenchResult r = appearance::RunObjectBench(ds, config, options);
     nlohmann::json j = appearance::BenchResultToJson(r);
     j["dataset"] = o->dataset;
     j["layout"] = o->layout;
@@ -115,6 +123,7 @@ void AddBench(CLI::App& objects) {
     if (!o->quiet) {
       nlohmann::json shown = j;
       shown.erase("config");
+      shown.erase("answers");
       std::fputs(shown.dump(2).c_str(), stdout);
       std::fputs("\n", stdout);
     }

@@ -66,6 +66,9 @@ void VisitRecognition(RecognitionConfig& c, V& v) {
   v("query_radius_factor", c.query_radius_factor);
   v("split_soft_votes", c.split_soft_votes);
   v("sqrt_counts", c.sqrt_counts);
+  v("keypoint_weight", c.keypoint_weight);
+  v("keypoint_colour_weight", c.keypoint_colour_weight);
+  v("colour_weight", c.colour_weight);
   v("new_view_likelihood", c.new_view_likelihood);
   v("unknown_likelihood", c.unknown_likelihood);
   v("max_results", c.max_results);
@@ -190,6 +193,9 @@ void AppearanceConfig::Validate() const {
   if (recognition.unknown_likelihood < 0 || recognition.unknown_likelihood > 1)
     Fail("appearance config: recognition.unknown_likelihood must be in [0, 1], got ",
          recognition.unknown_likelihood);
+  Positive("recognition.keypoint_weight", recognition.keypoint_weight);
+  Positive("recognition.keypoint_colour_weight", recognition.keypoint_colour_weight);
+  Positive("recognition.colour_weight", recognition.colour_weight);
   AtLeast("recognition.max_results", recognition.max_results, 1);
   AtLeast("recognition.min_part_features", recognition.min_part_features, 1);
   AtLeast("recognition.max_parts", recognition.max_parts, 1);

@@ -35,8 +35,8 @@ struct CropConfig {
 /// Keypoints (the paper's SURF points; SIFT by default here).
 struct KeypointConfig {
   KeypointType type = KeypointType::kSift;
-  int max_keypoints = 250;                ///< strongest responses kept per view
-  double sift_contrast_threshold = 0.02;  ///< OpenCV SIFT contrastThreshold
+  int max_keypoints = 400;                ///< strongest responses kept per view
+  double sift_contrast_threshold = 0.01;  ///< OpenCV SIFT contrastThreshold
   double sift_edge_threshold = 10;        ///< OpenCV SIFT edgeThreshold
   int orb_fast_threshold = 10;            ///< OpenCV ORB fastThreshold
   double orb_upscale = 2.0;               ///< ORB runs on the crop enlarged by this factor
@@ -67,12 +67,12 @@ struct DictionaryConfig {
 
 /// Mid-features: pairs and triples of neighbouring low-level features with quantised geometry.
 struct MidFeatureConfig {
-  int keypoint_neighbours = 4;       ///< k nearest keypoints (image distance) paired with each keypoint
+  int keypoint_neighbours = 8;       ///< k nearest keypoints (image distance) paired with each keypoint
   int triple_neighbours = 3;         ///< triples use pairs among this many nearest neighbours
   double max_pair_distance_scale = 12;  ///< neighbours farther than this × keypoint scale are ignored
-  int angle_bins = 8;                ///< bins for the neighbour's direction in the keypoint's frame
-  int orientation_bins = 4;          ///< bins for the neighbour's orientation relative to the keypoint
-  int distance_bins = 3;             ///< log-distance bins (distance / keypoint scale)
+  int angle_bins = 4;                ///< bins for the neighbour's direction in the keypoint's frame
+  int orientation_bins = 2;          ///< bins for the neighbour's orientation relative to the keypoint
+  int distance_bins = 2;             ///< log-distance bins (distance / keypoint scale)
   bool colour_pairs = true;          ///< pairs of adjacent superpixels
   bool colour_triples = true;        ///< triangles of mutually adjacent superpixels
   int colour_direction_bins = 4;     ///< bins for the direction between superpixel centroids (image frame)
@@ -81,11 +81,16 @@ struct MidFeatureConfig {
 
 /// View and entity recognition.
 struct RecognitionConfig {
-  int query_words = 2;               ///< a query descriptor votes for up to this many nearest words
-  double query_word_slack = 1.15;    ///< ... within this factor of its nearest word's distance
+  int query_words = 3;               ///< a query descriptor votes for up to this many nearest words
+  double query_word_slack = 1.3;    ///< ... within this factor of its nearest word's distance
   double query_radius_factor = 1.5;  ///< ... and within this factor of the dictionary radius
   bool split_soft_votes = true;      ///< a mid-feature matched by several word combinations shares one vote
   bool sqrt_counts = true;           ///< TF uses the square root of mid-feature counts (burstiness)
+  /// Weights of the scoring channels (a view's likelihood is the weighted mean of the channels'
+  /// cosines, over the channels the query has features in).
+  double keypoint_weight = 1.0;         ///< keypoint pairs and triples
+  double keypoint_colour_weight = 0.3;  ///< keypoint-colour pairs
+  double colour_weight = 0.1;           ///< colour pairs and triples
   double new_view_likelihood = 0.25; ///< learning updates the best view of the label at or above this
   double unknown_likelihood = 0.02;  ///< below this best likelihood the answer is "unknown"
   int max_results = 10;              ///< ranked views returned

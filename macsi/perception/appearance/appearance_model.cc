@@ -38,6 +38,26 @@ void ForEachInstance(const std::vector<MidFeature>& mids, F&& f) {
   }
 }
 
+// Scoring channel of a kind of mid-feature.
+int Channel(MidFeatureKind kind) {
+  switch (kind) {
+    case MidFeatureKind::kKeypointPair:
+    case MidFeatureKind::kKeypointTriple:
+      return 0;
+    case MidFeatureKind::kKeypointColour:
+      return 1;
+    case MidFeatureKind::kColourPair:
+    case MidFeatureKind::kColourTriple:
+      return 2;
+  }
+  return 0;
+}
+
+std::vector<float> ChannelWeights(const RecognitionConfig& rc) {
+  return {static_cast<float>(rc.keypoint_weight), static_cast<float>(rc.keypoint_colour_weight),
+          static_cast<float>(rc.colour_weight)};
+}
+
 }  // namespace
 
 AppearanceModel::AppearanceModel(AppearanceConfig config)
@@ -49,7 +69,7 @@ AppearanceModel::AppearanceModel(AppearanceConfig config)
                       config_.dictionary, Rng::Stream(config_.seed, "keypoint_words").NextU64()),
       colour_words_(3, config_.dictionary.colour_word_radius, config_.dictionary,
                     Rng::Stream(config_.seed, "colour_words").NextU64()),
-      index_(config_.recognition.sqrt_counts) {}
+      index_(ChannelWeights(config_.recognition), config_.recognition.sqrt_counts) {}
 
 LowLevelFeatures AppearanceModel::Extract(const AppearanceInput& input) const {
   return ExtractLowLevelFeatures(input, config_);
@@ -88,14 +108,16 @@ AppearanceModel::Query AppearanceModel::PrepareQuery(const LowLevelFeatures& f) 
       ++known;
     }
     if (known == 0) {
-      q.unknown += 1.f;
+      const size_t c = static_cast<size_t>(Channel(q.mids[b].kind));
+      if (q.index.unknown.size() <= c) q.index.unknown.resize(c + 1, 0.f);
+      q.index.unknown[c] += 1.f;
       return;
     }
     const float share = config_.recognition.split_soft_votes ? 1.f / known : 1.f;
     for (size_t i = b; i < e; ++i)
       if (q.mid_words[i] >= 0) acc[static_cast<uint32_t>(q.mid_words[i])] += share * q.mids[i].weight;
   });
-  q.counts = ToSparse(acc);
+  q.index.counts = ToSparse(acc);
   return q;
 }
 
@@ -118,7 +140,7 @@ Recognition AppearanceModel::RecognizeFiltered(const LowLevelFeatures& f,
                                                         [](int64_t w) { return w >= 0; }));
   const int max_results = config_.recognition.max_results;
   // more candidates than returned views, so that the entity ranking sees several per entity
-  const std::vector<ViewScore> scores = index_.Query(q.counts, q.unknown, std::max(50, max_results), filter);
+  const std::vector<ViewScore> scores = index_.Query(q.index, std::max(50, max_results), filter);
   std::map<uint32_t, size_t> entity_slot;
   for (const ViewScore& s : scores) {
     const ViewRecord& v = views_[s.view];
@@ -184,6 +206,8 @@ LearnOutcome AppearanceModel::Learn(const LowLevelFeatures& f, std::string_view 
     auto [it, inserted] = mid_ids_.try_emplace(m.key, static_cast<uint32_t>(mid_keys_.size()));
     if (inserted) {
       mid_keys_.push_back(m.key);
+      mid_kinds_.push_back(static_cast<uint8_t>(m.kind));
+      index_.SetWordChannel(it->second, Channel(m.kind));
       ++out.new_mid_words;
     }
     acc[it->second] += m.weight;
@@ -413,7 +437,7 @@ ModelStats AppearanceModel::Stats() const {
   for (const EntityRecord& e : entities_)
     entity_bytes += e.label.capacity() + e.view_counts.capacity() * sizeof(e.view_counts[0]);
   s.memory_bytes = keypoint_words_.MemoryBytes() + colour_words_.MemoryBytes() + index_.MemoryBytes() +
-                   map_bytes + mid_keys_.capacity() * sizeof(uint64_t) +
+                   map_bytes + mid_keys_.capacity() * sizeof(uint64_t) + mid_kinds_.capacity() +
                    views_.capacity() * sizeof(ViewRecord) + entity_bytes;
   return s;
 }
@@ -424,6 +448,7 @@ std::string AppearanceModel::Serialize() const {
   keypoint_words_.Serialize(p);
   colour_words_.Serialize(p);
   p.PutVector(mid_keys_);
+  p.PutVector(mid_kinds_);
   const std::vector<SparseCounts> counts = index_.AllViewCounts();
   p.Put<uint32_t>(static_cast<uint32_t>(views_.size()));
   for (size_t v = 0; v < views_.size(); ++v) {
@@ -490,10 +515,19 @@ AppearanceModel AppearanceModel::Deserialize(std::string_view bytes, const std::
                                                        Rng::Stream(m.config_.seed, "colour_words").NextU64());
   if (m.colour_words_.dim() != 3) Fail(context, ": corrupt model: colour dictionary dimension");
   m.mid_keys_ = in.GetVector<uint64_t>("mid-feature keys");
+  m.mid_kinds_ = in.GetVector<uint8_t>("mid-feature kinds");
+  if (m.mid_kinds_.size() != m.mid_keys_.size())
+    Fail(context, ": corrupt model: ", m.mid_kinds_.size(), " mid-feature kinds for ", m.mid_keys_.size(),
+         " keys");
   m.mid_ids_.reserve(m.mid_keys_.size());
   for (size_t i = 0; i < m.mid_keys_.size(); ++i)
     if (!m.mid_ids_.emplace(m.mid_keys_[i], static_cast<uint32_t>(i)).second)
       Fail(context, ": corrupt model: duplicate mid-feature key");
+  for (size_t i = 0; i < m.mid_kinds_.size(); ++i) {
+    const uint8_t k = m.mid_kinds_[i];
+    if (k < 1 || k > 5) Fail(context, ": corrupt model: mid-feature kind ", int(k));
+    m.index_.SetWordChannel(static_cast<uint32_t>(i), Channel(static_cast<MidFeatureKind>(k)));
+  }
 
   const uint32_t num_views = in.Get<uint32_t>("view count");
   in.CheckAtMost(num_views, in.remaining(), "view count");

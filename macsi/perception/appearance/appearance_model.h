@@ -200,8 +200,7 @@ class AppearanceModel {
   struct Query {
     std::vector<MidFeature> mids;
     std::vector<int64_t> mid_words;  ///< per mid-feature occurrence, -1 when unknown
-    SparseCounts counts;
-    float unknown = 0;
+    IndexQuery index;
   };
 
   FeatureWords QueryWords(const LowLevelFeatures& f) const;
@@ -219,6 +218,7 @@ class AppearanceModel {
   IncrementalDictionary colour_words_;
   std::unordered_map<uint64_t, uint32_t> mid_ids_;  ///< mid-feature key -> mid word
   std::vector<uint64_t> mid_keys_;                  ///< mid word -> key
+  std::vector<uint8_t> mid_kinds_;                  ///< mid word -> MidFeatureKind
   InvertedIndex index_;
   std::vector<ViewRecord> views_;      ///< by view id
   std::vector<EntityRecord> entities_; ///< by entity id

@@ -38,6 +38,13 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+std::vector<double> Quantiles(std::vector<double> v) {
+  if (v.empty()) return {};
+  std::sort(v.begin(), v.end());
+  auto at = [&](double q) { return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))]; };
+  return {at(0.1), at(0.5), at(0.9)};
+}
+
 }  // namespace
 
 DatasetLayout ParseDatasetLayout(const std::string& name) {
@@ -135,16 +142,24 @@ void ReadDatasetImage(const DatasetImage& image, DatasetLayout layout, cv::Mat* 
   if (mask->empty() && layout == DatasetLayout::kCoil) *mask = DarkBackgroundMask(*bgr);
 }
 
-BenchResult RunObjectBench(const ObjectDataset& ds, const AppearanceConfig& config, double degrees_per_view) {
+BenchResult RunObjectBench(const ObjectDataset& ds, const AppearanceConfig& config, const BenchOptions& options) {
   using Clock = std::chrono::steady_clock;
+  const double degrees_per_view = options.degrees_per_view;
+  if (options.holdout_objects < 0 || options.holdout_objects >= static_cast<int>(ds.labels.size()))
+    Fail("holdout objects must be in [0, ", ds.labels.size() - 1, "], got ", options.holdout_objects);
+  const std::vector<std::string> learned(ds.labels.begin(), ds.labels.end() - options.holdout_objects);
+  auto is_learned = [&](const std::string& label) {
+    return std::find(learned.begin(), learned.end(), label) != learned.end();
+  };
   AppearanceModel model(config);
   BenchResult r;
-  std::vector<double> learn_ms, recog_ms;
+  std::vector<double> learn_ms, recog_ms, right, wrong, holdout;
+  int rejected = 0;
 
   // learning, one object at a time in dataset order
   std::map<std::string, std::vector<int>> trained_views;
   for (const DatasetImage& img : ds.images) {
-    if (!img.train) continue;
+    if (!img.train || !is_learned(img.label)) continue;
     cv::Mat bgr, mask;
     ReadDatasetImage(img, ds.layout, &bgr, &mask);
     const auto t0 = Clock::now();
@@ -159,15 +174,27 @@ BenchResult RunObjectBench(const ObjectDataset& ds, const AppearanceConfig& conf
   std::map<int, std::pair<int, int>> by_angle;  // degrees -> (correct, total)
   int correct = 0, unknown = 0;
   for (const DatasetImage& img : ds.images) {
-    if (img.train) continue;
+    if (img.train && is_learned(img.label)) continue;
     cv::Mat bgr, mask;
     ReadDatasetImage(img, ds.layout, &bgr, &mask);
     const auto t0 = Clock::now();
     const Recognition rec = model.Recognize(AppearanceInput{bgr, mask, {}});
     recog_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     const std::string answer = rec.BestLabel();
+    if (options.details) {
+      BenchResult::Answer a{img.path.filename().string(), img.label, !is_learned(img.label), {}};
+      for (const ViewMatch& v : rec.views) a.views.push_back({v.label, v.likelihood});
+      r.answers.push_back(std::move(a));
+    }
+    if (!is_learned(img.label)) {
+      ++r.holdout_images;
+      rejected += answer.empty();
+      holdout.push_back(rec.BestLikelihood());
+      continue;
+    }
     ++r.test_images;
     const bool ok = answer == img.label;
+    (ok ? right : wrong).push_back(rec.BestLikelihood());
     if (ok) {
       ++correct;
       ++tp[img.label];
@@ -175,7 +202,7 @@ BenchResult RunObjectBench(const ObjectDataset& ds, const AppearanceConfig& conf
       ++fn[img.label];
       if (answer.empty()) ++unknown;
       else ++fp[answer];
-      r.confusions.push_back({img.path.filename().string(), answer.empty() ? "unknown" : answer});
+      r.errors.push_back({img.path.filename().string(), answer.empty() ? "unknown" : answer, rec.BestLikelihood()});
     }
     if (ds.layout == DatasetLayout::kCoil) {
       const int period = static_cast<int>(std::lround(360.0 / degrees_per_view));
@@ -193,14 +220,18 @@ BenchResult RunObjectBench(const ObjectDataset& ds, const AppearanceConfig& conf
   r.accuracy = r.test_images ? double(correct) / r.test_images : 0;
   r.unknown_rate = r.test_images ? double(unknown) / r.test_images : 0;
   double f1_sum = 0;
-  for (const std::string& label : ds.labels) {
+  for (const std::string& label : learned) {
     const double p = tp[label] + fp[label] ? double(tp[label]) / (tp[label] + fp[label]) : 0;
     const double q = tp[label] + fn[label] ? double(tp[label]) / (tp[label] + fn[label]) : 0;
     const double f1 = p + q > 0 ? 2 * p * q / (p + q) : 0;
     r.per_object_f1.push_back({label, f1});
     f1_sum += f1;
   }
-  r.macro_f1 = ds.labels.empty() ? 0 : f1_sum / ds.labels.size();
+  r.macro_f1 = learned.empty() ? 0 : f1_sum / learned.size();
+  r.likelihood_right = Quantiles(right);
+  r.likelihood_wrong = Quantiles(wrong);
+  r.likelihood_holdout = Quantiles(holdout);
+  r.holdout_rejection = r.holdout_images ? double(rejected) / r.holdout_images : 0;
   r.ms_per_recognition = Median(recog_ms);
   r.ms_per_learn = Median(learn_ms);
   for (const auto& [deg, ct] : by_angle)
@@ -243,9 +274,25 @@ nlohmann::json BenchResultToJson(const BenchResult& r) {
       curve.push_back({{"degrees", deg}, {"images", n}, {"accuracy", acc}});
     j["accuracy_by_angular_distance"] = curve;
   }
+  j["likelihood_quantiles_10_50_90"] = {{"right", r.likelihood_right}, {"wrong", r.likelihood_wrong}};
+  if (r.holdout_images > 0) {
+    j["likelihood_quantiles_10_50_90"]["holdout"] = r.likelihood_holdout;
+    j["holdout_images"] = r.holdout_images;
+    j["holdout_rejection"] = r.holdout_rejection;
+  }
   nlohmann::json errors = nlohmann::json::array();
-  for (const auto& [file, answer] : r.confusions) errors.push_back({{"image", file}, {"answer", answer}});
+  for (const auto& e : r.errors)
+    errors.push_back({{"image", e.image}, {"answer", e.answer}, {"likelihood", e.likelihood}});
   j["errors"] = errors;
+  if (!r.answers.empty()) {
+    nlohmann::json answers = nlohmann::json::array();
+    for (const auto& a : r.answers) {
+      nlohmann::json views = nlohmann::json::array();
+      for (const auto& [label, p] : a.views) views.push_back({label, p});
+      answers.push_back({{"image", a.image}, {"truth", a.truth}, {"holdout", a.holdout}, {"views", views}});
+    }
+    j["answers"] = answers;
+  }
   return j;
 }
 

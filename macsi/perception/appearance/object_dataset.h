@@ -52,6 +52,15 @@ void ReadDatasetImage(const DatasetImage& image, DatasetLayout layout, cv::Mat* 
 /// The mask of an object on a black background: pixels above threshold, holes filled.
 cv::Mat DarkBackgroundMask(const cv::Mat& image, int threshold = 10);
 
+/// Options of the benchmark protocol.
+struct BenchOptions {
+  double degrees_per_view = 5.0;  ///< coil: degrees between consecutive view indices (COIL-20: 5)
+  /// The last holdout_objects objects are never learned: their views test rejection (the right
+  /// answer is "unknown") and are scored apart from the closed-set figures.
+  int holdout_objects = 0;
+  bool details = false;  ///< keep every test image's ranked answer in BenchResult::answers
+};
+
 /// Figures of one benchmark run.
 struct BenchResult {
   double accuracy = 0;
@@ -70,13 +79,27 @@ struct BenchResult {
   double bytes_per_view = 0;
   /// coil: (angular distance to the nearest trained view in degrees, test images, accuracy)
   std::vector<std::tuple<int, int, double>> accuracy_by_angle;
-  std::vector<std::pair<std::string, std::string>> confusions;  ///< (truth, answer) of each error
+  /// Best likelihood quantiles (10, 50, 90 %) of right answers, wrong answers and held-out views.
+  std::vector<double> likelihood_right, likelihood_wrong, likelihood_holdout;
+  int holdout_images = 0;
+  double holdout_rejection = 0;  ///< fraction of held-out views answered "unknown"
+  struct Error {
+    std::string image, answer;
+    double likelihood = 0;
+  };
+  std::vector<Error> errors;  ///< each closed-set error
+  struct Answer {
+    std::string image, truth;
+    bool holdout = false;
+    std::vector<std::pair<std::string, double>> views;  ///< ranked (label, likelihood)
+  };
+  std::vector<Answer> answers;  ///< with BenchOptions::details
 };
 
 /// Runs the protocol with a fresh model of config. Each recognition is const and happens after
-/// all learning. degrees_per_view converts coil view indices to angles (5 for COIL-20).
+/// all learning.
 BenchResult RunObjectBench(const ObjectDataset& dataset, const AppearanceConfig& config,
-                           double degrees_per_view = 5.0);
+                           const BenchOptions& options = {});
 
 nlohmann::json BenchResultToJson(const BenchResult& result);
 
