@@ -2,9 +2,11 @@
 macsi_cc_library(
   NAME perception_motion
   HDRS config_io.h plane_fit.h workspace.h depth_geometry.h feature_tracker.h motion_grouping.h
-       static_segmenter.h synthetic_scene.h
+       static_segmenter.h synthetic_scene.h scene_entities.h appearance_reidentifier.h
+       entity_tracker.h motion_pipeline.h frame_sources.h
   SRCS plane_fit.cc workspace.cc depth_geometry.cc feature_tracker.cc motion_grouping.cc
-       static_segmenter.cc synthetic_scene.cc
+       static_segmenter.cc synthetic_scene.cc scene_entities.cc entity_tracker.cc
+       motion_pipeline.cc frame_sources.cc
   DEPS macsi::common macsi::opencv
 )
 
@@ -18,6 +20,7 @@ endif()
 
 macsi_cc_test(
   NAME perception_motion_test
-  SRCS test/plane_fit_test.cc test/static_segmenter_test.cc
+  SRCS test/plane_fit_test.cc test/static_segmenter_test.cc test/feature_tracker_test.cc
+       test/motion_pipeline_test.cc
   DEPS macsi::perception_motion macsi_perception_motion_testing
 )

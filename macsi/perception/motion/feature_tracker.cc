@@ -69,39 +69,60 @@ int FeatureTracker::Seed(const cv::Mat& mask, const cv::Mat& owners, int max_new
   if (gray_.empty() || mask.empty()) return 0;
   MACSI_CHECK(mask.type() == CV_8U && mask.size() == gray_.size(), "seed mask must be CV_8U, image size");
   MACSI_CHECK(owners.empty() || (owners.type() == CV_32S && owners.size() == gray_.size()));
-  const int room = std::min(max_new, config_.max_tracks - static_cast<int>(tracks_.size()));
+  int room = std::min(max_new, config_.max_tracks - static_cast<int>(tracks_.size()));
   if (room <= 0) return 0;
-  const cv::Rect roi = cv::boundingRect(mask);
-  if (roi.area() == 0) return 0;
 
   // keep new corners away from existing tracks and from the image border
-  cv::Mat free = mask(roi).clone();
-  const int r = std::max(1, static_cast<int>(std::lround(config_.min_distance_px)));
-  for (const FeatureTrack& t : tracks_) {
-    const cv::Point p(cvRound(t.position.x) - roi.x, cvRound(t.position.y) - roi.y);
-    if (p.x < -r || p.y < -r || p.x >= roi.width + r || p.y >= roi.height + r) continue;
-    cv::circle(free, p, r, cv::Scalar(0), cv::FILLED);
-  }
   const int b = config_.border_px + config_.lk_window_px / 2;
   const cv::Rect inner(b, b, gray_.cols - 2 * b, gray_.rows - 2 * b);
-  const cv::Rect inner_roi = (inner & roi) - roi.tl();
-  cv::Mat keep = cv::Mat::zeros(free.size(), CV_8U);
-  if (inner_roi.area() > 0) keep(inner_roi).setTo(255);
-  free &= keep;
-  if (cv::countNonZero(free) == 0) return 0;
-
-  std::vector<cv::Point2f> corners;
-  cv::goodFeaturesToTrack(gray_(roi), corners, room, config_.quality_level, config_.min_distance_px,
-                          free, config_.block_size);
-  for (const cv::Point2f& c : corners) {
-    FeatureTrack t;
-    t.id = next_id_++;
-    t.position = c + cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
-    t.history.push_back(t.position);
-    if (!owners.empty()) t.owner = owners.at<int>(cvRound(t.position.y), cvRound(t.position.x));
-    tracks_.push_back(std::move(t));
+  cv::Mat free = cv::Mat::zeros(mask.size(), CV_8U);
+  mask(inner).copyTo(free(inner));
+  const int r = std::max(1, static_cast<int>(std::lround(config_.min_distance_px)));
+  for (const FeatureTrack& t : tracks_) {
+    const cv::Point p(cvRound(t.position.x), cvRound(t.position.y));
+    if (free.at<uint8_t>(std::clamp(p.y, 0, free.rows - 1), std::clamp(p.x, 0, free.cols - 1)) ||
+        mask.at<uint8_t>(std::clamp(p.y, 0, free.rows - 1), std::clamp(p.x, 0, free.cols - 1)))
+      cv::circle(free, p, r, cv::Scalar(0), cv::FILLED);
   }
-  return static_cast<int>(corners.size());
+
+  // corners are searched region by region (a few small regions, not the whole image)
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(free, labels, stats, centroids, 8, CV_32S);
+  std::vector<int> order;
+  int total_area = 0;
+  for (int i = 1; i < n; ++i) {
+    order.push_back(i);
+    total_area += stats.at<int>(i, cv::CC_STAT_AREA);
+  }
+  if (total_area == 0) return 0;
+  std::sort(order.begin(), order.end(), [&](int x, int y) {
+    return stats.at<int>(x, cv::CC_STAT_AREA) > stats.at<int>(y, cv::CC_STAT_AREA);
+  });
+  int added = 0;
+  const int budget = room;
+  for (int i : order) {
+    if (room <= 0) break;
+    const int area = stats.at<int>(i, cv::CC_STAT_AREA);
+    const int quota = std::min(room, std::max(1, static_cast<int>(std::ceil(double(budget) * area / total_area))));
+    const cv::Rect roi(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
+                       stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    if (roi.width < 3 || roi.height < 3) continue;
+    cv::Mat region = labels(roi) == i;
+    std::vector<cv::Point2f> corners;
+    cv::goodFeaturesToTrack(gray_(roi), corners, quota, config_.quality_level, config_.min_distance_px,
+                            region, config_.block_size);
+    for (const cv::Point2f& c : corners) {
+      FeatureTrack t;
+      t.id = next_id_++;
+      t.position = c + cv::Point2f(static_cast<float>(roi.x), static_cast<float>(roi.y));
+      t.history.push_back(t.position);
+      if (!owners.empty()) t.owner = owners.at<int>(cvRound(t.position.y), cvRound(t.position.x));
+      tracks_.push_back(std::move(t));
+    }
+    room -= static_cast<int>(corners.size());
+    added += static_cast<int>(corners.size());
+  }
+  return added;
 }
 
 }  // namespace macsi::perception

@@ -16,6 +16,11 @@ struct MotionConfig {
   int flow_downscale = 2;         ///< dense flow runs on an image this many times smaller
   int dis_preset = 0;             ///< DIS optical flow preset: 0 ultrafast, 1 fast, 2 medium
   double moving_flow_px = 0.8;    ///< flow magnitude above which a pixel moves, full-res px/frame
+  /// The flow mask is trimmed to where the image changed by more than this between the two
+  /// frames (grey levels, grown by diff_grow_px): the flow of fast movers spreads over still
+  /// surroundings. 0 disables the trim.
+  int diff_threshold = 10;
+  int diff_grow_px = 6;
   int mask_close_px = 7;          ///< closing of the moving mask (fills gaps inside movers)
   int min_region_px = 60;         ///< moving regions smaller than this are ignored
   int velocity_window_frames = 3; ///< a track's velocity is its displacement over this many frames
@@ -34,6 +39,8 @@ struct MotionConfig {
     a->Visit("flow_downscale", &flow_downscale);
     a->Visit("dis_preset", &dis_preset);
     a->Visit("moving_flow_px", &moving_flow_px);
+    a->Visit("diff_threshold", &diff_threshold);
+    a->Visit("diff_grow_px", &diff_grow_px);
     a->Visit("mask_close_px", &mask_close_px);
     a->Visit("min_region_px", &min_region_px);
     a->Visit("velocity_window_frames", &velocity_window_frames);
