@@ -155,12 +155,12 @@ void EntityTracker::UpdateFromMotion(const TrackingContext& ctx, std::vector<Fea
     return (ra & clusters[b].box).area() > 0;
   };
 
-  // which entities each cluster is made of
+  // which entities each cluster is made of: first from the owners of its features
   std::vector<std::vector<int>> parts(clusters.size());
+  std::vector<int> split_from(clusters.size(), 0);  // an entity whose features here left the rest
   for (size_t c = 0; c < clusters.size(); ++c) {
     const MotionCluster& cl = clusters[c];
     const double n = static_cast<double>(cl.tracks.size());
-    int split_from = 0;  // an entity whose features here moved away from the rest of it
     for (const auto& [owner, v] : votes[c]) {
       if (v < config_.min_participant_tracks) continue;
       const bool majority = v >= 0.5 * n;
@@ -170,7 +170,7 @@ void EntityTracker::UpdateFromMotion(const TrackingContext& ctx, std::vector<Fea
       if (h == static_cast<int>(c) || adjacent(h, static_cast<int>(c)))
         parts[c].push_back(owner);
       else if (majority)
-        split_from = owner;
+        split_from[c] = owner;
     }
     if (parts[c].empty() && !owner_map_.empty() && owner_map_.size() == size) {
       // features just seeded on a still entity that starts to move
@@ -180,8 +180,25 @@ void EntityTracker::UpdateFromMotion(const TrackingContext& ctx, std::vector<Fea
       for (const auto& [id, v] : inside)
         if (v >= 0.5 * n && entities_.count(id)) parts[c].push_back(id);
     }
-    if (parts[c].empty()) {
-      // a lost entity coming back, else a new one
+  }
+  // then the ownerless ones: part of an adjacent cluster moving alike, a lost entity coming
+  // back, else a new entity
+  for (size_t c = 0; c < clusters.size(); ++c) {
+    if (!parts[c].empty()) continue;
+    const MotionCluster& cl = clusters[c];
+    const double n = static_cast<double>(cl.tracks.size());
+    int id = 0;
+    if (!split_from[c]) {
+      const float speed = std::sqrt(cl.velocity.dot(cl.velocity));
+      for (size_t o = 0; o < clusters.size() && !id; ++o) {
+        if (o == c || parts[o].empty() || !adjacent(static_cast<int>(o), static_cast<int>(c))) continue;
+        const cv::Point2f dv = clusters[o].velocity - cl.velocity;
+        const float tol = static_cast<float>(config_.join_velocity_tolerance_px +
+                                             config_.join_velocity_tolerance_rel * speed);
+        if (dv.dot(dv) <= tol * tol) id = parts[o][0];
+      }
+    }
+    if (id == 0) {
       Vec2 centre = Vec2::Zero();
       std::vector<float> zs;
       for (int i : cl.tracks) {
@@ -202,13 +219,16 @@ void EntityTracker::UpdateFromMotion(const TrackingContext& ctx, std::vector<Fea
         cv::convexHull(pts, hull);
         cv::fillConvexPoly(hull_mask, hull, cv::Scalar(255));
       }
-      int id = FindByPosition(ctx, centre, c3, hull_mask, false);
-      if (id == 0) id = NewEntity(ctx).id;
-      parts[c].push_back(id);
-      if (split_from)
-        for (int i : cl.tracks)
-          if (ts[i].owner == split_from) ts[i].owner = id;
+      id = FindByPosition(ctx, centre, c3, hull_mask, false);
     }
+    if (id == 0) id = NewEntity(ctx).id;
+    parts[c].push_back(id);
+    if (split_from[c])
+      for (int i : cl.tracks)
+        if (ts[i].owner == split_from[c]) ts[i].owner = id;
+  }
+  for (size_t c = 0; c < clusters.size(); ++c) {
+    const MotionCluster& cl = clusters[c];
     // unowned features join the nearest participant
     for (int i : cl.tracks) {
       FeatureTrack& t = ts[i];

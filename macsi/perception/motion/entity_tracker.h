@@ -32,6 +32,10 @@ struct EntityTrackerConfig {
   double min_owner_share = 0.2;     ///< ... making >= this share of the cluster, and
   double min_entity_share = 0.5;    ///< ... >= this share of its own live features (unless it makes
                                     ///<     most of the cluster): a few dragged features don't count
+  /// An ownerless cluster next to a cluster of an entity, moving alike (within this velocity
+  /// difference, px/frame, plus the relative share of its speed), is more of that entity.
+  double join_velocity_tolerance_px = 1.5;
+  double join_velocity_tolerance_rel = 0.3;
   int disown_frames = 3;            ///< features disagreeing this long with their owner are released
   int max_unseen_frames = 20;       ///< an entity only ever seen moving is forgotten after this
   int max_unseen_static_frames = 300;  ///< an entity seen standing still is remembered this long
@@ -55,6 +59,8 @@ struct EntityTrackerConfig {
     a->Visit("min_participant_tracks", &min_participant_tracks);
     a->Visit("min_owner_share", &min_owner_share);
     a->Visit("min_entity_share", &min_entity_share);
+    a->Visit("join_velocity_tolerance_px", &join_velocity_tolerance_px);
+    a->Visit("join_velocity_tolerance_rel", &join_velocity_tolerance_rel);
     a->Visit("disown_frames", &disown_frames);
     a->Visit("max_unseen_frames", &max_unseen_frames);
     a->Visit("max_unseen_static_frames", &max_unseen_static_frames);

@@ -65,16 +65,22 @@ SceneEntities MotionPipeline::Process(const RgbdFrame& frame) {
   entities_.UpdateFromMotion(ctx, &features_.tracks(), clusters);
   const auto t5 = Clock::now();
 
+  // how long each pixel has been still (moving entities count as moving)
+  if (still_age_.size() != frame.bgr.size()) still_age_ = cv::Mat(frame.bgr.size(), CV_8U, cv::Scalar(255));
+  cv::add(still_age_, cv::Scalar(1), still_age_);
+  still_age_.setTo(0, ctx.moving);
+
   // static proto-objects when the scene is immobile, and now and then where nothing moves
   const bool anything_moves = !clusters.empty() || dense_.moving_share() > 0.002;
   still_count_ = anything_moves ? 0 : still_count_ + 1;
   bool ran_static = false;
   if (!ctx.depth.empty() && workspace_.table() && !camera_moving) {
-    const bool became_still = still_count_ == config_.still_frames;
+    const bool became_still = still_count_ == std::max(config_.still_frames, config_.static_min_still_frames);
     const bool periodic = config_.static_period_frames > 0 && frames_ % config_.static_period_frames == 0;
     if (became_still || periodic || frames_ == 1) {
+      cv::Mat recent = still_age_ < config_.static_min_still_frames;
       cv::Mat region;
-      cv::dilate(ctx.moving, region, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(21, 21)));
+      cv::dilate(recent, region, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(21, 21)));
       region = ~region;
       const std::vector<StaticSegment> segments =
           SegmentStaticScene(frame.bgr, frame.depth, frame.camera.intrinsics, workspace_.table()->plane,

@@ -25,6 +25,9 @@ struct MotionPipelineConfig {
   StaticSegmenterConfig static_segments;
   EntityTrackerConfig entities;
   int still_frames = 10;          ///< nothing moved for this many frames: the scene is still
+  /// Static segments are only sought where nothing moved for this many frames (a hand pausing
+  /// is not an object).
+  int static_min_still_frames = 15;
   int static_period_frames = 15;  ///< static segmentation of the non-moving regions this often
                                   ///< (0: only when the scene becomes still)
   int max_new_features = 150;     ///< features seeded per frame at most
@@ -40,6 +43,7 @@ struct MotionPipelineConfig {
     a->Visit("static_segments", &static_segments);
     a->Visit("entities", &entities);
     a->Visit("still_frames", &still_frames);
+    a->Visit("static_min_still_frames", &static_min_still_frames);
     a->Visit("static_period_frames", &static_period_frames);
     a->Visit("max_new_features", &max_new_features);
     a->Visit("entity_min_features", &entity_min_features);
@@ -77,6 +81,7 @@ class MotionPipeline {
   EntityTracker entities_;
   int64_t frames_ = 0;
   int still_count_ = 0;
+  cv::Mat still_age_;  // CV_8U per pixel: frames since it last moved (saturates at 255)
   double last_time_s_ = 0;
   MotionStageTimes times_;
 };
