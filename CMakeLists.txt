@@ -32,6 +32,7 @@ set(MACSI_MODULES
   perception
   curiosity
   memory
+  middleware
   sim
   body
   action
