@@ -67,15 +67,16 @@
     <light name="ceiling" directional="true" pos="0.4 0 3" dir="0 0 -1" diffuse="0.55 0.55 0.55" specular="0.1 0.1 0.1" castshadow="false"/>
     <light name="fill" directional="true" pos="1 1 2" dir="-0.3 -0.3 -1" diffuse="0.15 0.15 0.15" specular="0 0 0" castshadow="false"/>
 
-    <!-- table top: collision plane at z = 0 (planes roll cylinders cleanly), visual slab below -->
-    <geom name="table" type="plane" pos="0.55 0 0" size="0.5 0.95 0.01" contype="1" conaffinity="6" rgba="0 0 0 0" condim="3" friction="0.8 0.005 0.0001"/>
+    <!-- table top: collision plane at z = 0 (planes roll cylinders cleanly; group 3, not drawn),
+         visual slab below with its top at z = 0 -->
+    <geom name="table" type="plane" pos="0.55 0 0" size="0.5 0.95 0.5" contype="1" conaffinity="6" group="3" rgba="0 0 0 0" condim="3" friction="0.8 0.005 0.0001"/>
     <geom name="table_slab" class="visual" type="box" pos="0.55 0 -0.02" size="0.42 0.9 0.02" material="table_top"/>
     <geom name="table_leg1" class="visual" type="box" pos="0.2 0.85 -0.35" size="0.03 0.03 0.33" material="table_leg"/>
     <geom name="table_leg2" class="visual" type="box" pos="0.2 -0.85 -0.35" size="0.03 0.03 0.33" material="table_leg"/>
     <geom name="table_leg3" class="visual" type="box" pos="0.92 0.85 -0.35" size="0.03 0.03 0.33" material="table_leg"/>
     <geom name="table_leg4" class="visual" type="box" pos="0.92 -0.85 -0.35" size="0.03 0.03 0.33" material="table_leg"/>
     <geom name="shelf_slab" class="visual" type="box" pos="1.45 0 -0.02" size="0.25 1.0 0.02" material="shelf"/>
-    <geom name="floor" type="plane" pos="0 0 -0.7" size="4 4 0.1" contype="1" conaffinity="2" material="floor"/>
+    <geom name="floor" type="plane" pos="0 0 -0.7" size="4 4 1" contype="1" conaffinity="2" material="floor"/>
 
     <!-- the RGB-D sensor above the table, tilted 25 degrees forward from vertical; image right = robot's right,
          image bottom = towards the robot. The scene file may move it. -->
