@@ -1,0 +1,91 @@
+#!/usr/bin/python3
+"""Figures of experiment III-A, the push-left study (Ivaldi et al. 2014, Fig. 9a, 9b and 13).
+
+Usage: push_plots.py RESULT_JSON OUT_DIR
+Writes fig9a_displacement.png, fig9b_views.png and fig13_rolling.png into OUT_DIR.
+"""
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+CLASS_COLOURS = {"rolls_freely": "#d62728", "rolls_along_axis": "#ff7f0e", "does_not_roll": "#7f7f7f"}
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    with open(sys.argv[1]) as f:
+        res = json.load(f)
+    objs = res["objects"]
+    names = list(objs)
+    out = sys.argv[2]
+    os.makedirs(out, exist_ok=True)
+    xs = range(len(names))
+
+    # Fig. 9a: median and quartiles of the displacement per axis, and the share of view changes
+    fig, axes = plt.subplots(4, 1, figsize=(9, 8), sharex=True)
+    for ax, axis in zip(axes[:3], ["x", "y", "z"]):
+        med = [objs[n][f"median_d{axis}"] for n in names]
+        lo = [objs[n][f"median_d{axis}"] - objs[n][f"q1_d{axis}"] for n in names]
+        hi = [objs[n][f"q3_d{axis}"] - objs[n][f"median_d{axis}"] for n in names]
+        ax.bar(xs, med, color="#1f77b4", alpha=0.7)
+        ax.errorbar(xs, med, yerr=[lo, hi], fmt="none", ecolor="k", capsize=3, lw=1)
+        ax.axhline(0, color="k", lw=0.5)
+        ax.set_ylabel(f"Δ{axis} (m)")
+        ax.grid(alpha=0.3, axis="y")
+    axes[0].set_title("Push-left: displacement in the robot frame, median and quartiles (cf. paper Fig. 9a)")
+    axes[3].bar(xs, [100 * objs[n]["view_change_rate"] for n in names], color="#2ca02c", alpha=0.7)
+    axes[3].set_ylabel("main view\nchanged (%)")
+    axes[3].set_ylim(0, 100)
+    axes[3].grid(alpha=0.3, axis="y")
+    axes[3].set_xticks(list(xs))
+    axes[3].set_xticklabels(names, rotation=45, ha="right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "fig9a_displacement.png"), dpi=120)
+    plt.close(fig)
+
+    # Fig. 9b: share of pushes that changed the main view and number of views per object
+    fig, ax1 = plt.subplots(figsize=(9, 4))
+    ax1.bar([x - 0.2 for x in xs], [100 * objs[n]["view_change_rate"] for n in names], width=0.4,
+            color="#2ca02c", label="main view changed (%)")
+    ax1.set_ylabel("pushes that changed the main view (%)")
+    ax1.set_ylim(0, 100)
+    ax2 = ax1.twinx()
+    ax2.bar([x + 0.2 for x in xs], [objs[n]["n_views"] for n in names], width=0.4, color="#9467bd",
+            label="views")
+    ax2.set_ylabel("views learned")
+    ax1.set_xticks(list(xs))
+    ax1.set_xticklabels(names, rotation=45, ha="right", fontsize=8)
+    h1, l1 = ax1.get_legend_handles_labels()
+    h2, l2 = ax2.get_legend_handles_labels()
+    ax1.legend(h1 + h2, l1 + l2, fontsize=8, loc="upper left")
+    ax1.set_title("View changes and views per object (cf. paper Fig. 9b)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "fig9b_views.png"), dpi=120)
+    plt.close(fig)
+
+    # Fig. 13: median y displacement with the rolling thresholds
+    order = sorted(names, key=lambda n: objs[n]["median_dy"], reverse=True)
+    fig, ax = plt.subplots(figsize=(9, 4))
+    ax.bar(range(len(order)), [objs[n]["median_dy"] for n in order],
+           color=[CLASS_COLOURS.get(objs[n]["rolling_class"], "k") for n in order])
+    ax.axhline(0.30, color="#d62728", ls="--", lw=1, label="0.30 m: rolls freely (spherical)")
+    ax.axhline(0.15, color="#ff7f0e", ls="--", lw=1, label="0.15 m: rolls along an axis (cylinder, wheels)")
+    ax.set_xticks(range(len(order)))
+    ax.set_xticklabels(order, rotation=45, ha="right", fontsize=8)
+    ax.set_ylabel("median Δy after push-left (m)")
+    ax.set_title("The rolling property discovered by pushing (cf. paper Fig. 13)")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "fig13_rolling.png"), dpi=120)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    main()
