@@ -6,3 +6,12 @@ macsi_cc_library(
        kd_forest.cc low_level_features.cc mid_features.cc object_dataset.cc
   DEPS macsi::common macsi::opencv nlohmann_json::nlohmann_json
 )
+
+macsi_cc_test(
+  NAME perception_appearance_test
+  SRCS test/appearance_config_test.cc test/kd_forest_test.cc test/incremental_dictionary_test.cc
+       test/inverted_index_test.cc test/mid_features_test.cc test/low_level_features_test.cc
+       test/appearance_model_test.cc test/double_check_test.cc test/coil_test.cc
+  DEPS macsi::perception_appearance
+  TIMEOUT 300
+)

@@ -71,8 +71,11 @@ void VisitRecognition(RecognitionConfig& c, V& v) {
   v("colour_weight", c.colour_weight);
   v("new_view_likelihood", c.new_view_likelihood);
   v("unknown_likelihood", c.unknown_likelihood);
+  v("same_entity_likelihood", c.same_entity_likelihood);
   v("max_results", c.max_results);
   v("min_part_features", c.min_part_features);
+  v("min_part_seeds", c.min_part_seeds);
+  v("connected_crop_scale", c.connected_crop_scale);
   v("max_parts", c.max_parts);
 }
 
@@ -196,8 +199,13 @@ void AppearanceConfig::Validate() const {
   Positive("recognition.keypoint_weight", recognition.keypoint_weight);
   Positive("recognition.keypoint_colour_weight", recognition.keypoint_colour_weight);
   Positive("recognition.colour_weight", recognition.colour_weight);
+  if (recognition.same_entity_likelihood < 0 || recognition.same_entity_likelihood > 1)
+    Fail("appearance config: recognition.same_entity_likelihood must be in [0, 1], got ",
+         recognition.same_entity_likelihood);
   AtLeast("recognition.max_results", recognition.max_results, 1);
   AtLeast("recognition.min_part_features", recognition.min_part_features, 1);
+  AtLeast("recognition.min_part_seeds", recognition.min_part_seeds, 1);
+  AtLeast("recognition.connected_crop_scale", recognition.connected_crop_scale, 1);
   AtLeast("recognition.max_parts", recognition.max_parts, 1);
 }
 

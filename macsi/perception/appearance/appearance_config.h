@@ -92,9 +92,14 @@ struct RecognitionConfig {
   double keypoint_colour_weight = 0.3;  ///< keypoint-colour pairs
   double colour_weight = 0.1;           ///< colour pairs and triples
   double new_view_likelihood = 0.25; ///< learning updates the best view of the label at or above this
-  double unknown_likelihood = 0.02;  ///< below this best likelihood the answer is "unknown"
+  double unknown_likelihood = 0.015; ///< below this best likelihood the answer is "unknown"
+  double same_entity_likelihood = 0.05;  ///< unlabelled learning joins the best entity from here
   int max_results = 10;              ///< ranked views returned
   int min_part_features = 12;        ///< double-check: fewer remaining keypoints+superpixels end the split
+  int min_part_seeds = 3;            ///< double-check: an entity needs this many explained keypoints
+  /// double-check without a hand mask: the whole region is first seen on a crop this many times
+  /// larger than crop.size_px (it holds several entities), before each part gets its own crop
+  double connected_crop_scale = 2.0;
   int max_parts = 3;                 ///< double-check: at most this many entities in one region
 };
 

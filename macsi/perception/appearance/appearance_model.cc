@@ -4,6 +4,8 @@
 #include <cstring>
 #include <map>
 
+#include <opencv2/imgproc.hpp>
+
 #include "macsi/common/error.h"
 #include "macsi/common/file_io.h"
 
@@ -73,6 +75,12 @@ AppearanceModel::AppearanceModel(AppearanceConfig config)
 
 LowLevelFeatures AppearanceModel::Extract(const AppearanceInput& input) const {
   return ExtractLowLevelFeatures(input, config_);
+}
+
+LowLevelFeatures AppearanceModel::ExtractWhole(const AppearanceInput& input) const {
+  AppearanceConfig c = config_;
+  c.crop.size_px = static_cast<int>(std::lround(c.crop.size_px * c.recognition.connected_crop_scale));
+  return ExtractLowLevelFeatures(input, c);
 }
 
 FeatureWords AppearanceModel::QueryWords(const LowLevelFeatures& f) const {
@@ -180,7 +188,7 @@ LearnOutcome AppearanceModel::Learn(const LowLevelFeatures& f, std::string_view 
     }
   } else if (label.empty()) {
     const Recognition r = Recognize(f);
-    if (!r.unknown) {
+    if (!r.unknown && r.views[0].likelihood >= config_.recognition.same_entity_likelihood) {
       entity = r.views[0].entity;
       out.likelihood = r.views[0].likelihood;
       if (r.views[0].likelihood >= threshold) target_view = r.views[0].view;
@@ -248,12 +256,17 @@ LearnOutcome AppearanceModel::Learn(const LowLevelFeatures& f, std::string_view 
   return out;
 }
 
-void AppearanceModel::ExplainedBy(const LowLevelFeatures& f, const Query& q, uint32_t entity,
-                                  std::vector<bool>* keypoints, std::vector<bool>* superpixels) const {
-  const int nk = static_cast<int>(f.keypoints.size());
-  std::vector<int> total(f.num_features(), 0), explained(f.num_features(), 0);
+void AppearanceModel::KeypointEvidence(const LowLevelFeatures& f, const Query& q, uint32_t entity,
+                                       std::vector<int>* total, std::vector<int>* explained) const {
+  total->assign(f.keypoints.size(), 0);
+  explained->assign(f.keypoints.size(), 0);
   const auto& vc = entities_[entity].view_counts;
+  const int nk = static_cast<int>(f.keypoints.size());
   ForEachInstance(q.mids, [&](size_t b, size_t e) {
+    const MidFeatureKind kind = q.mids[b].kind;
+    if (kind != MidFeatureKind::kKeypointPair && kind != MidFeatureKind::kKeypointTriple &&
+        kind != MidFeatureKind::kKeypointColour)
+      return;
     bool hit = false;
     for (size_t i = b; i < e && !hit; ++i) {
       if (q.mid_words[i] < 0) continue;
@@ -264,31 +277,86 @@ void AppearanceModel::ExplainedBy(const LowLevelFeatures& f, const Query& q, uin
         }
     }
     for (int32_t m : q.mids[b].members) {
-      if (m < 0) continue;
-      ++total[m];
-      if (hit) ++explained[m];
+      if (m < 0 || m >= nk) continue;
+      ++(*total)[m];
+      if (hit) ++(*explained)[m];
     }
   });
-  keypoints->assign(f.keypoints.size(), false);
-  superpixels->assign(f.superpixels.size(), false);
-  // a feature is explained when at least half of the mid-features it takes part in are
-  for (int i = 0; i < f.num_features(); ++i) {
-    const bool x = total[i] > 0 && 2 * explained[i] >= total[i];
-    if (i < nk) (*keypoints)[i] = x;
-    else (*superpixels)[i - nk] = x;
-  }
 }
+
+namespace {
+
+// Splits region among parts by the nearest seed keypoint (a Voronoi partition of the region's
+// pixels); keypoint_part is -1 for keypoints that are no seed. Returns one mask per part.
+std::vector<cv::Mat> SplitRegion(const cv::Mat& region, const LowLevelFeatures& f,
+                                 const std::vector<int>& keypoint_part, int parts) {
+  cv::Mat src(region.size(), CV_8UC1, cv::Scalar(255));
+  std::vector<cv::Point> seeds;
+  std::vector<int> seed_part;
+  for (size_t i = 0; i < f.keypoints.size(); ++i) {
+    if (keypoint_part[i] < 0) continue;
+    const cv::Point p(std::clamp(static_cast<int>(std::lround(f.keypoints[i].x)), 0, region.cols - 1),
+                      std::clamp(static_cast<int>(std::lround(f.keypoints[i].y)), 0, region.rows - 1));
+    src.at<uint8_t>(p) = 0;
+    seeds.push_back(p);
+    seed_part.push_back(keypoint_part[i]);
+  }
+  std::vector<cv::Mat> masks(parts);
+  for (cv::Mat& m : masks) m = cv::Mat(region.size(), CV_8UC1, cv::Scalar(0));
+  if (seeds.empty()) return masks;
+  cv::Mat dist, labels;
+  cv::distanceTransform(src, dist, labels, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
+  // each seed pixel carries its own label; map labels to parts (the first seed on a pixel wins)
+  double max_label = 0;
+  cv::minMaxLoc(labels, nullptr, &max_label);
+  std::vector<int> part_of_label(static_cast<size_t>(max_label) + 1, -1);
+  for (size_t s = 0; s < seeds.size(); ++s) {
+    int& slot = part_of_label[labels.at<int>(seeds[s])];
+    if (slot < 0) slot = seed_part[s];
+  }
+  for (int y = 0; y < region.rows; ++y) {
+    const uint8_t* r = region.ptr<uint8_t>(y);
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < region.cols; ++x) {
+      if (!r[x]) continue;
+      const int part = part_of_label[l[x]];
+      if (part >= 0) masks[part].at<uint8_t>(y, x) = 255;
+    }
+  }
+  return masks;
+}
+
+cv::Mat UnionMask(const ConnectedInput& in) {
+  if (in.region_mask.empty()) Fail("connected input: the region mask is empty");
+  if (in.region_mask.type() != CV_8UC1 || in.region_mask.size() != in.bgr.size())
+    Fail("connected input: region mask must be CV_8UC1 of the image size");
+  cv::Mat region = in.region_mask != 0;
+  if (!in.hand_mask.empty()) {
+    if (in.hand_mask.size() != region.size() || in.hand_mask.type() != CV_8UC1)
+      Fail("connected input: hand mask must be CV_8UC1 of the region mask's size");
+    region |= (in.hand_mask != 0);
+  }
+  return region;
+}
+
+// The region without the hand: the hand mask grown by a few pixels is removed, so that
+// keypoints straddling the boundary go neither way.
+cv::Mat WithoutHand(const cv::Mat& region, const cv::Mat& hand, int grow_px) {
+  cv::Mat grown = hand != 0;
+  if (grow_px > 0)
+    cv::dilate(grown, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * grow_px + 1, 2 * grow_px + 1)));
+  return region & ~grown;
+}
+
+}  // namespace
 
 ConnectedRecognition AppearanceModel::RecognizeConnected(const ConnectedInput& in) const {
   ConnectedRecognition out;
-  cv::Mat region = in.region_mask.empty() ? cv::Mat() : in.region_mask.clone();
-  if (!region.empty() && !in.hand_mask.empty()) {
-    if (in.hand_mask.size() != region.size() || in.hand_mask.type() != CV_8UC1)
-      Fail("connected input: hand mask must be CV_8UC1 of the region mask's size");
-    region |= in.hand_mask;
-  }
-  const LowLevelFeatures f = Extract({in.bgr, region, in.depth});
-  auto add_part = [&](const LowLevelFeatures& part, bool hand) {
+  const cv::Mat region = UnionMask(in);
+  auto add_part = [&](const cv::Mat& mask, bool hand) {
+    if (cv::countNonZero(mask) == 0) return;
+    const LowLevelFeatures part = Extract({in.bgr, mask, in.depth});
+    if (part.num_features() == 0) return;
     RegionPart p;
     p.hand = hand;
     p.keypoints = static_cast<int>(part.keypoints.size());
@@ -298,43 +366,43 @@ ConnectedRecognition AppearanceModel::RecognizeConnected(const ConnectedInput& i
   };
 
   if (!in.hand_mask.empty()) {
-    const LowLevelFeatures object = SelectByMask(f, in.hand_mask, false);
-    const LowLevelFeatures hand = SelectByMask(f, in.hand_mask, true);
-    if (object.num_features() > 0) add_part(object, false);
-    if (hand.num_features() > 0) add_part(hand, true);
+    add_part(WithoutHand(region, in.hand_mask, 2), false);
+    add_part(region & (in.hand_mask != 0), true);
     return out;
   }
 
-  // explain away: recognise, remove what the best entity's views explain, recognise the rest
-  LowLevelFeatures rest = f;
+  // explain away: recognise, take the keypoints the best entity's views explain as its seeds,
+  // recognise what is left among the other entities, and so on; then split the region between
+  // the entities by nearest seed and recognise each part on its own crop
+  const LowLevelFeatures f = ExtractWhole({in.bgr, region, in.depth});
+  const Query q = PrepareQuery(f);
+  const RecognitionConfig& rc = config_.recognition;
+  std::vector<int> part_of(f.keypoints.size(), -1);
   std::vector<uint32_t> found;
-  for (int part = 0; part < config_.recognition.max_parts; ++part) {
-    if (part > 0 && rest.num_features() < config_.recognition.min_part_features) break;
-    const Recognition r = RecognizeFiltered(rest, [&](uint32_t v) {
+  for (int part = 0; part < rc.max_parts; ++part) {
+    std::vector<bool> free_kp(f.keypoints.size()), all_sp(f.superpixels.size(), true);
+    int free = 0;
+    for (size_t i = 0; i < part_of.size(); ++i) free += (free_kp[i] = part_of[i] < 0);
+    if (part > 0 && free + static_cast<int>(f.superpixels.size()) < rc.min_part_features) break;
+    const Recognition r = RecognizeFiltered(SelectFeatures(f, free_kp, all_sp), [&](uint32_t v) {
       return std::find(found.begin(), found.end(), views_[v].entity) == found.end();
     });
-    if (r.unknown && part > 0) break;
-    RegionPart p;
-    p.keypoints = static_cast<int>(rest.keypoints.size());
-    p.superpixels = static_cast<int>(rest.superpixels.size());
-    p.recognition = r;
-    if (r.unknown) {
-      out.parts.push_back(std::move(p));
-      break;
-    }
+    if (r.unknown) break;
     const uint32_t entity = r.views[0].entity;
+    std::vector<int> total, explained;
+    KeypointEvidence(f, q, entity, &total, &explained);
+    int seeds = 0;
+    for (size_t i = 0; i < part_of.size(); ++i) seeds += part_of[i] < 0 && explained[i] > 0;
+    if (part > 0 && seeds < rc.min_part_seeds) break;
+    for (size_t i = 0; i < part_of.size(); ++i)
+      if (part_of[i] < 0 && explained[i] > 0) part_of[i] = part;
     found.push_back(entity);
-    std::vector<bool> kp, sp;
-    ExplainedBy(rest, PrepareQuery(rest), entity, &kp, &sp);
-    std::vector<bool> keep_kp(kp.size()), keep_sp(sp.size()), mine_kp(kp.size()), mine_sp(sp.size());
-    for (size_t i = 0; i < kp.size(); ++i) keep_kp[i] = !kp[i], mine_kp[i] = kp[i];
-    for (size_t i = 0; i < sp.size(); ++i) keep_sp[i] = !sp[i], mine_sp[i] = sp[i];
-    const LowLevelFeatures mine = SelectFeatures(rest, mine_kp, mine_sp);
-    p.keypoints = static_cast<int>(mine.keypoints.size());
-    p.superpixels = static_cast<int>(mine.superpixels.size());
-    out.parts.push_back(std::move(p));
-    rest = SelectFeatures(rest, keep_kp, keep_sp);
   }
+  if (found.size() <= 1) {
+    add_part(region, false);
+    return out;
+  }
+  for (const cv::Mat& mask : SplitRegion(region, f, part_of, static_cast<int>(found.size()))) add_part(mask, false);
   return out;
 }
 
@@ -342,43 +410,53 @@ ConnectedLearnOutcome AppearanceModel::LearnConnected(const ConnectedInput& in, 
                                                       std::string_view hand_label, bool learn_hand) {
   if (object_label.empty()) Fail("connected learning: the object needs a label");
   ConnectedLearnOutcome out;
-  cv::Mat region = in.region_mask.empty() ? cv::Mat() : in.region_mask.clone();
-  if (!region.empty() && !in.hand_mask.empty()) {
-    if (in.hand_mask.size() != region.size() || in.hand_mask.type() != CV_8UC1)
-      Fail("connected input: hand mask must be CV_8UC1 of the region mask's size");
-    region |= in.hand_mask;
-  }
-  const LowLevelFeatures f = Extract({in.bgr, region, in.depth});
-
-  // hand features: on the hand mask, or explained by the hand's known views
-  std::vector<bool> hand_kp(f.keypoints.size(), false), hand_sp(f.superpixels.size(), false);
-  if (!in.hand_mask.empty()) {
-    auto on = [&](float x, float y) {
-      const int ix = static_cast<int>(std::lround(x)), iy = static_cast<int>(std::lround(y));
-      return ix >= 0 && iy >= 0 && ix < in.hand_mask.cols && iy < in.hand_mask.rows &&
-             in.hand_mask.at<uint8_t>(iy, ix) != 0;
-    };
-    for (size_t i = 0; i < f.keypoints.size(); ++i) hand_kp[i] = on(f.keypoints[i].x, f.keypoints[i].y);
-    for (size_t s = 0; s < f.superpixels.size(); ++s) hand_sp[s] = on(f.superpixels[s].x, f.superpixels[s].y);
-  }
+  const cv::Mat region = UnionMask(in);
   const int64_t hand_entity = hand_label.empty() ? -1 : FindEntity(hand_label);
-  if (hand_entity >= 0) {
-    std::vector<bool> kp, sp;
-    ExplainedBy(f, PrepareQuery(f), static_cast<uint32_t>(hand_entity), &kp, &sp);
-    for (size_t i = 0; i < kp.size(); ++i) hand_kp[i] = hand_kp[i] || kp[i];
-    for (size_t s = 0; s < sp.size(); ++s) hand_sp[s] = hand_sp[s] || sp[s];
+  cv::Mat object_mask, hand_mask;
+  if (!in.hand_mask.empty()) {
+    object_mask = WithoutHand(region, in.hand_mask, 2);
+    hand_mask = region & (in.hand_mask != 0);
+  } else if (hand_entity >= 0) {
+    // no mask: the hand's seeds are the keypoints its views explain; the object's are those its
+    // own views explain when it is known, else every keypoint the hand explains nothing of
+    const LowLevelFeatures f = ExtractWhole({in.bgr, region, in.depth});
+    const Query q = PrepareQuery(f);
+    std::vector<int> total, hand_ev, obj_ev;
+    KeypointEvidence(f, q, static_cast<uint32_t>(hand_entity), &total, &hand_ev);
+    const int64_t object_entity = FindEntity(object_label);
+    if (object_entity >= 0) KeypointEvidence(f, q, static_cast<uint32_t>(object_entity), &total, &obj_ev);
+    std::vector<int> part_of(f.keypoints.size(), -1);
+    for (size_t i = 0; i < part_of.size(); ++i) {
+      if (hand_ev[i] > 0 && (obj_ev.empty() || hand_ev[i] > obj_ev[i])) part_of[i] = 1;
+      else if (obj_ev.empty() ? total[i] > 0 && hand_ev[i] == 0 : obj_ev[i] > 0) part_of[i] = 0;
+    }
+    const std::vector<cv::Mat> masks = SplitRegion(region, f, part_of, 2);
+    const bool any_hand = std::count(part_of.begin(), part_of.end(), 1) >= config_.recognition.min_part_seeds;
+    object_mask = any_hand ? masks[0] : region;
+    hand_mask = any_hand ? masks[1] : cv::Mat(region.size(), CV_8UC1, cv::Scalar(0));
+  } else {
+    object_mask = region;
+    hand_mask = cv::Mat(region.size(), CV_8UC1, cv::Scalar(0));
   }
-  std::vector<bool> obj_kp(hand_kp.size()), obj_sp(hand_sp.size());
-  for (size_t i = 0; i < hand_kp.size(); ++i) obj_kp[i] = !hand_kp[i];
-  for (size_t s = 0; s < hand_sp.size(); ++s) obj_sp[s] = !hand_sp[s];
-  const LowLevelFeatures object = SelectFeatures(f, obj_kp, obj_sp);
-  const LowLevelFeatures hand = SelectFeatures(f, hand_kp, hand_sp);
+
+  LowLevelFeatures object = Extract({in.bgr, object_mask, in.depth});
+  if (hand_entity >= 0 && !object.keypoints.empty()) {
+    // what the hand's views still explain in the object's part (a loose mask) stays out
+    std::vector<int> total, ev;
+    KeypointEvidence(object, PrepareQuery(object), static_cast<uint32_t>(hand_entity), &total, &ev);
+    std::vector<bool> keep_kp(object.keypoints.size()), keep_sp(object.superpixels.size(), true);
+    for (size_t i = 0; i < keep_kp.size(); ++i) keep_kp[i] = !(total[i] > 0 && 2 * ev[i] > total[i]);
+    object = SelectFeatures(object, keep_kp, keep_sp);
+  }
   out.object_features = object.num_features();
-  out.hand_features = hand.num_features();
   out.object = Learn(object, object_label);
-  if (learn_hand && !hand_label.empty() && hand.num_features() > 0) {
-    out.hand = Learn(hand, hand_label);
-    out.hand_learned = out.hand.learned;
+  if (cv::countNonZero(hand_mask) > 0) {
+    const LowLevelFeatures hand = Extract({in.bgr, hand_mask, in.depth});
+    out.hand_features = hand.num_features();
+    if (learn_hand && !hand_label.empty() && hand.num_features() > 0) {
+      out.hand = Learn(hand, hand_label);
+      out.hand_learned = out.hand.learned;
+    }
   }
   return out;
 }

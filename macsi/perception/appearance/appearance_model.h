@@ -96,13 +96,15 @@ struct ConnectedInput {
 /// One entity found inside a connected region by double-check recognition.
 struct RegionPart {
   Recognition recognition;
-  bool hand = false;  ///< the part came from the hand mask (or from the hand label's views)
+  bool hand = false;  ///< the part is the hand mask's (only with a hand mask)
   int keypoints = 0;
   int superpixels = 0;
 };
 
 struct ConnectedRecognition {
-  std::vector<RegionPart> parts;  ///< non-hand parts first, in the order they were found
+  /// With a hand mask: the object part, then the hand part. Without one: one part per entity
+  /// found, in the order they were found (a single part when the region is one entity).
+  std::vector<RegionPart> parts;
 };
 
 struct ConnectedLearnOutcome {
@@ -147,21 +149,25 @@ class AppearanceModel {
   /// Learns a view of the entity labelled label: the best view of that label is reinforced when
   /// its likelihood reaches recognition.new_view_likelihood, otherwise a new view is created;
   /// descriptors without a word within the radius become new words. An empty label learns
-  /// without supervision: the view joins the recognised entity, or a new entity named
-  /// "entity_<id>" when nothing is recognised.
+  /// without supervision: the view joins the best entity when its best view reaches
+  /// recognition.same_entity_likelihood, else it starts a new entity named "entity_<id>".
   LearnOutcome Learn(const AppearanceInput& input, std::string_view label);
   LearnOutcome Learn(const LowLevelFeatures& features, std::string_view label);
 
-  /// Double-check recognition of a region made of connected entities. With a hand mask, the
-  /// features on the hand and off it are recognised separately; without one, the best entity is
-  /// recognised, the features its views explain are removed, and the rest is recognised again
-  /// (up to recognition.max_parts entities).
+  /// Double-check recognition of a region made of connected entities (e.g. an object held by a
+  /// hand). With a hand mask, the region off the hand and the hand are recognised separately,
+  /// each on its own normalised crop. Without one, the best entity is recognised, the keypoints
+  /// its views explain become its seeds, the rest is recognised among the other entities, and so
+  /// on (up to recognition.max_parts); the region is then split between the entities by nearest
+  /// seed and each part is recognised on its own crop.
   ConnectedRecognition RecognizeConnected(const ConnectedInput& input) const;
 
-  /// Updates object_label's model from a region where the object is connected to a hand: the
-  /// features on the hand mask, and those explained by views of hand_label (if it is known),
-  /// are kept out of the object's views. With learn_hand and a non-empty hand_label, the hand's
-  /// features also update the hand's model.
+  /// Updates object_label's model from a region where the object is connected to a hand (the
+  /// robot's own actions): the hand mask, or without one the part of the region that hand_label's
+  /// views explain (split by nearest seed), is kept out of the object's views, and so are the
+  /// keypoints of the object's part that the hand's views mostly explain. Recognised views are
+  /// reinforced and new views created as in Learn. With learn_hand and a non-empty hand_label,
+  /// the hand's part also updates the hand's model.
   ConnectedLearnOutcome LearnConnected(const ConnectedInput& input, std::string_view object_label,
                                        std::string_view hand_label, bool learn_hand = false);
 
@@ -203,13 +209,16 @@ class AppearanceModel {
     IndexQuery index;
   };
 
+  /// Features of a region holding several connected entities (larger crop).
+  LowLevelFeatures ExtractWhole(const AppearanceInput& input) const;
   FeatureWords QueryWords(const LowLevelFeatures& f) const;
   Query PrepareQuery(const LowLevelFeatures& f) const;
   Recognition RecognizeFiltered(const LowLevelFeatures& f,
                                 const std::function<bool(uint32_t)>& view_filter) const;
-  /// Flags (keypoints, superpixels) that some mid-feature matched in a view of entity.
-  void ExplainedBy(const LowLevelFeatures& f, const Query& q, uint32_t entity,
-                   std::vector<bool>* keypoints, std::vector<bool>* superpixels) const;
+  /// Per keypoint: the keypoint mid-features (pairs, triples, keypoint-colour) it is part of,
+  /// and how many of them occur in a view of entity.
+  void KeypointEvidence(const LowLevelFeatures& f, const Query& q, uint32_t entity, std::vector<int>* total,
+                        std::vector<int>* explained) const;
   int64_t FindEntity(std::string_view label) const;
   int EntityViews(uint32_t entity) const;
 

@@ -50,6 +50,11 @@ class IncrementalDictionary {
   /// Appends a word unconditionally; returns its id.
   uint32_t Add(const float* descriptor);
 
+  /// Number of k-d forests (the set bits of size / linear_block).
+  int num_forests() const { return static_cast<int>(forests_.size()); }
+  /// Words scanned linearly by every query (fewer than one linear block).
+  uint32_t num_linear() const { return size() - indexed_end_; }
+
   /// Heap memory of words and index, bytes.
   size_t MemoryBytes() const;
 

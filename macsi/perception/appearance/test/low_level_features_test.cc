@@ -1,0 +1,116 @@
+#include "macsi/perception/appearance/low_level_features.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "macsi/common/error.h"
+#include "macsi/perception/appearance/test/test_images.h"
+
+namespace macsi::appearance {
+namespace {
+
+using testing::MakeSyntheticObject;
+
+TEST(LowLevelFeaturesTest, FeaturesLieOnTheMask) {
+  const auto o = MakeSyntheticObject(1);
+  AppearanceConfig cfg;
+  const LowLevelFeatures f = ExtractLowLevelFeatures({o.bgr, o.mask, {}}, cfg);
+  ASSERT_GT(f.keypoints.size(), 30u);
+  ASSERT_GT(f.superpixels.size(), 10u);
+  EXPECT_EQ(f.descriptors.rows, static_cast<int>(f.keypoints.size()));
+  EXPECT_EQ(f.descriptors.cols, 128);
+  cv::Mat near_mask;
+  cv::dilate(o.mask, near_mask, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(9, 9)));
+  for (const Keypoint& k : f.keypoints)
+    EXPECT_TRUE(near_mask.at<uint8_t>(cvRound(k.y), cvRound(k.x))) << k.x << "," << k.y;
+  for (const Superpixel& s : f.superpixels) {
+    EXPECT_TRUE(o.mask.at<uint8_t>(cvRound(s.y), cvRound(s.x)));
+    EXPECT_GE(s.lab[0], 0.f);
+    EXPECT_LE(s.lab[0], 100.f);
+    for (int32_t n : s.neighbours) {
+      ASSERT_GE(n, 0);
+      ASSERT_LT(n, static_cast<int32_t>(f.superpixels.size()));
+    }
+  }
+  // RootSIFT descriptors have unit L2 norm
+  EXPECT_NEAR(cv::norm(f.descriptors.row(0)), 1.0, 1e-3);
+}
+
+TEST(LowLevelFeaturesTest, CropIsScaleNormalised) {
+  // the same object at half size in a larger frame gives the crop coordinates of the original
+  const auto o = MakeSyntheticObject(2, 256);
+  cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(0, 0, 0)), mask(480, 640, CV_8UC1, cv::Scalar(0));
+  cv::Mat small_bgr, small_mask;
+  cv::resize(o.bgr, small_bgr, cv::Size(128, 128), 0, 0, cv::INTER_AREA);
+  cv::resize(o.mask, small_mask, cv::Size(128, 128), 0, 0, cv::INTER_NEAREST);
+  small_bgr.copyTo(frame(cv::Rect(300, 200, 128, 128)));
+  small_mask.copyTo(mask(cv::Rect(300, 200, 128, 128)));
+  AppearanceConfig cfg;
+  const LowLevelFeatures big = ExtractLowLevelFeatures({o.bgr, o.mask, {}}, cfg);
+  const LowLevelFeatures small = ExtractLowLevelFeatures({frame, mask, {}}, cfg);
+  ASSERT_GT(big.keypoints.size(), 20u);
+  ASSERT_GT(small.keypoints.size(), 20u);
+  const double ratio = static_cast<double>(small.keypoints.size()) / big.keypoints.size();
+  EXPECT_GT(ratio, 0.6);
+  EXPECT_LT(ratio, 1.6);
+  // image coordinates of the small one fall inside its box in the frame
+  for (const Keypoint& k : small.keypoints) {
+    EXPECT_GE(k.x, 290.f);
+    EXPECT_LE(k.x, 438.f);
+    EXPECT_GE(k.y, 190.f);
+    EXPECT_LE(k.y, 338.f);
+  }
+}
+
+TEST(LowLevelFeaturesTest, DepthTrimsBackgroundInsideMask) {
+  const auto o = MakeSyntheticObject(3);
+  cv::Mat depth(o.bgr.size(), CV_32F, cv::Scalar(0.6f));
+  depth(cv::Rect(0, 0, 64, 128)).setTo(2.0f);  // the left half is far away
+  AppearanceConfig cfg;
+  const LowLevelFeatures f = ExtractLowLevelFeatures({o.bgr, o.mask, depth}, cfg);
+  for (const Superpixel& s : f.superpixels) EXPECT_GE(s.x, 60.f);
+}
+
+TEST(LowLevelFeaturesTest, SelectByMaskSplitsAndRemaps) {
+  const auto o = MakeSyntheticObject(4);
+  AppearanceConfig cfg;
+  const LowLevelFeatures f = ExtractLowLevelFeatures({o.bgr, o.mask, {}}, cfg);
+  cv::Mat left(o.mask.size(), CV_8UC1, cv::Scalar(0));
+  left(cv::Rect(0, 0, 64, 128)).setTo(255);
+  const LowLevelFeatures in = SelectByMask(f, left, true), out = SelectByMask(f, left, false);
+  EXPECT_EQ(in.keypoints.size() + out.keypoints.size(), f.keypoints.size());
+  EXPECT_EQ(in.superpixels.size() + out.superpixels.size(), f.superpixels.size());
+  EXPECT_EQ(in.descriptors.rows, static_cast<int>(in.keypoints.size()));
+  for (const Keypoint& k : in.keypoints) EXPECT_LT(k.x, 64.5f);
+  for (const Superpixel& s : in.superpixels)
+    for (int32_t n : s.neighbours) EXPECT_LT(n, static_cast<int32_t>(in.superpixels.size()));
+  for (size_t i = 0; i < in.keypoints.size(); ++i)
+    EXPECT_LT(in.keypoint_superpixel[i], static_cast<int32_t>(in.superpixels.size()));
+}
+
+TEST(LowLevelFeaturesTest, BadInputIsAnError) {
+  AppearanceConfig cfg;
+  EXPECT_THROW(ExtractLowLevelFeatures({cv::Mat(), cv::Mat(), cv::Mat()}, cfg), Error);
+  const cv::Mat img(32, 32, CV_8UC3, cv::Scalar(1, 2, 3));
+  EXPECT_THROW(ExtractLowLevelFeatures({img, cv::Mat(16, 16, CV_8UC1), cv::Mat()}, cfg), Error);
+  EXPECT_THROW(ExtractLowLevelFeatures({img, cv::Mat(), cv::Mat(32, 32, CV_16U)}, cfg), Error);
+  // an empty mask is no error: there is nothing to see
+  const LowLevelFeatures f = ExtractLowLevelFeatures({img, cv::Mat(32, 32, CV_8UC1, cv::Scalar(0)), cv::Mat()}, cfg);
+  EXPECT_EQ(f.num_features(), 0);
+}
+
+TEST(LowLevelFeaturesTest, OrbGivesBinaryDescriptorsAsFloats) {
+  const auto o = MakeSyntheticObject(5);
+  AppearanceConfig cfg;
+  cfg.keypoints.type = KeypointType::kOrb;
+  const LowLevelFeatures f = ExtractLowLevelFeatures({o.bgr, o.mask, {}}, cfg);
+  ASSERT_GT(f.keypoints.size(), 20u);
+  EXPECT_EQ(f.descriptors.cols, 256);
+  for (int c = 0; c < 256; ++c) {
+    const float v = f.descriptors.at<float>(0, c);
+    EXPECT_TRUE(v == 0.f || v == 1.f);
+  }
+}
+
+}  // namespace
+}  // namespace macsi::appearance
