@@ -73,7 +73,8 @@ const char* PeerEventName(PeerEvent::Kind k) {
 }
 
 std::string DdsTopicName(const std::string& ros_topic) {
-  if (ros_topic.rfind("rt/", 0) == 0) return ros_topic;
+  for (const char* prefix : {"rt/", "rq/", "rr/"})
+    if (ros_topic.rfind(prefix, 0) == 0) return ros_topic;
   return "rt/" + (ros_topic.rfind('/', 0) == 0 ? ros_topic.substr(1) : ros_topic);
 }
 
@@ -102,6 +103,8 @@ rtps::Locator_t Udp(const std::string& address) {
 class SpdlogConsumer : public dds::LogConsumer {
  public:
   void Consume(const dds::Log::Entry& e) override {
+    // endpoints of a peer that left are unmatched: expected, not worth a warning
+    if (e.message.find("Automatically unmatching") != std::string::npos) return;
     if (e.kind == dds::Log::Kind::Error) spdlog::error("fastdds: {} {}", e.context.category, e.message);
     else spdlog::warn("fastdds: {} {}", e.context.category, e.message);
   }

@@ -151,7 +151,8 @@ class Participant {
   std::unique_ptr<internal::ParticipantImpl> impl_;
 };
 
-/// "camera/color/image_raw" or "/camera/color/image_raw" -> "rt/camera/color/image_raw".
+/// "camera/color/image_raw" or "/camera/color/image_raw" -> "rt/camera/color/image_raw";
+/// names already prefixed (rt/, rq/, rr/: ROS 2 topics, service requests and replies) are kept.
 std::string DdsTopicName(const std::string& ros_topic);
 /// "rt/camera/color/image_raw" -> "/camera/color/image_raw"; other prefixes (rq/, rr/) kept.
 std::string RosTopicName(const std::string& dds_topic);

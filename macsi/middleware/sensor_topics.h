@@ -53,7 +53,6 @@ class RgbdPublisher {
   bool WaitForSubscribers(int n, double timeout_s) const;
 
  private:
-  struct MatView;
   RgbdTopics topics_;
   Publisher<msg::ImageView> color_;
   Publisher<msg::ImageView> depth_;
