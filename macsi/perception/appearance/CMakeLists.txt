@@ -15,3 +15,9 @@ macsi_cc_test(
   DEPS macsi::perception_appearance
   TIMEOUT 300
 )
+
+macsi_cc_benchmark(
+  NAME perception_appearance_benchmark
+  SRCS appearance_benchmark.cc
+  DEPS macsi::perception_appearance
+)

@@ -110,9 +110,9 @@ AppearanceModel::Query AppearanceModel::PrepareQuery(const LowLevelFeatures& f) 
   ForEachInstance(q.mids, [&](size_t b, size_t e) {
     int known = 0;
     for (size_t i = b; i < e; ++i) {
-      auto it = mid_ids_.find(q.mids[i].key);
-      if (it == mid_ids_.end()) continue;
-      q.mid_words[i] = it->second;
+      const int64_t id = mid_ids_.Find(q.mids[i].key);
+      if (id < 0) continue;
+      q.mid_words[i] = id;
       ++known;
     }
     if (known == 0) {
@@ -127,6 +127,10 @@ AppearanceModel::Query AppearanceModel::PrepareQuery(const LowLevelFeatures& f) 
   });
   q.index.counts = ToSparse(acc);
   return q;
+}
+
+IndexQuery AppearanceModel::Describe(const LowLevelFeatures& features) const {
+  return PrepareQuery(features).index;
 }
 
 Recognition AppearanceModel::Recognize(const AppearanceInput& input) const {
@@ -211,14 +215,13 @@ LearnOutcome AppearanceModel::Learn(const LowLevelFeatures& f, std::string_view 
   }
   std::map<uint32_t, float> acc;
   for (const MidFeature& m : ComputeMidFeatures(f, words, config_.mid)) {
-    auto [it, inserted] = mid_ids_.try_emplace(m.key, static_cast<uint32_t>(mid_keys_.size()));
+    const auto [id, inserted] = mid_ids_.Insert(m.key);
     if (inserted) {
-      mid_keys_.push_back(m.key);
       mid_kinds_.push_back(static_cast<uint8_t>(m.kind));
-      index_.SetWordChannel(it->second, Channel(m.kind));
+      index_.SetWordChannel(id, Channel(m.kind));
       ++out.new_mid_words;
     }
-    acc[it->second] += m.weight;
+    acc[id] += m.weight;
   }
   if (acc.empty()) return out;  // nothing to describe a view with
 
@@ -505,17 +508,15 @@ ModelStats AppearanceModel::Stats() const {
                                               [](const EntityRecord& e) { return e.alive; }));
   s.keypoint_words = keypoint_words_.size();
   s.colour_words = colour_words_.size();
-  s.mid_words = static_cast<uint32_t>(mid_keys_.size());
+  s.mid_words = static_cast<uint32_t>(mid_ids_.size());
   s.learned_keypoint_descriptors = keypoint_words_.learned_descriptors();
   s.learned_colours = colour_words_.learned_descriptors();
   s.postings = index_.num_postings();
-  // hash map: buckets plus one node (key, value, next pointer, cached hash) per entry
-  const size_t map_bytes = mid_ids_.bucket_count() * sizeof(void*) + mid_ids_.size() * 32;
   size_t entity_bytes = entities_.capacity() * sizeof(EntityRecord);
   for (const EntityRecord& e : entities_)
     entity_bytes += e.label.capacity() + e.view_counts.capacity() * sizeof(e.view_counts[0]);
   s.memory_bytes = keypoint_words_.MemoryBytes() + colour_words_.MemoryBytes() + index_.MemoryBytes() +
-                   map_bytes + mid_keys_.capacity() * sizeof(uint64_t) + mid_kinds_.capacity() +
+                   mid_ids_.MemoryBytes() + mid_kinds_.capacity() +
                    views_.capacity() * sizeof(ViewRecord) + entity_bytes;
   return s;
 }
@@ -525,9 +526,9 @@ std::string AppearanceModel::Serialize() const {
   p.PutString(AppearanceConfigToYaml(config_));
   keypoint_words_.Serialize(p);
   colour_words_.Serialize(p);
-  p.PutVector(mid_keys_);
+  p.PutVector(mid_ids_.keys());
   p.PutVector(mid_kinds_);
-  const std::vector<SparseCounts> counts = index_.AllViewCounts();
+  const std::vector<SparseCounts> counts = index_.AllViewTf();
   p.Put<uint32_t>(static_cast<uint32_t>(views_.size()));
   for (size_t v = 0; v < views_.size(); ++v) {
     p.Put<uint8_t>(views_[v].alive ? 1 : 0);
@@ -592,15 +593,12 @@ AppearanceModel AppearanceModel::Deserialize(std::string_view bytes, const std::
   m.colour_words_ = IncrementalDictionary::Deserialize(in, m.colour_words_.radius(), m.config_.dictionary,
                                                        Rng::Stream(m.config_.seed, "colour_words").NextU64());
   if (m.colour_words_.dim() != 3) Fail(context, ": corrupt model: colour dictionary dimension");
-  m.mid_keys_ = in.GetVector<uint64_t>("mid-feature keys");
+  const std::vector<uint64_t> keys = in.GetVector<uint64_t>("mid-feature keys");
   m.mid_kinds_ = in.GetVector<uint8_t>("mid-feature kinds");
-  if (m.mid_kinds_.size() != m.mid_keys_.size())
-    Fail(context, ": corrupt model: ", m.mid_kinds_.size(), " mid-feature kinds for ", m.mid_keys_.size(),
-         " keys");
-  m.mid_ids_.reserve(m.mid_keys_.size());
-  for (size_t i = 0; i < m.mid_keys_.size(); ++i)
-    if (!m.mid_ids_.emplace(m.mid_keys_[i], static_cast<uint32_t>(i)).second)
-      Fail(context, ": corrupt model: duplicate mid-feature key");
+  if (m.mid_kinds_.size() != keys.size())
+    Fail(context, ": corrupt model: ", m.mid_kinds_.size(), " mid-feature kinds for ", keys.size(), " keys");
+  for (uint64_t key : keys)
+    if (!m.mid_ids_.Insert(key).second) Fail(context, ": corrupt model: duplicate mid-feature key");
   for (size_t i = 0; i < m.mid_kinds_.size(); ++i) {
     const uint8_t k = m.mid_kinds_[i];
     if (k < 1 || k > 5) Fail(context, ": corrupt model: mid-feature kind ", int(k));
@@ -621,8 +619,8 @@ AppearanceModel AppearanceModel::Deserialize(std::string_view bytes, const std::
     counts[v].resize(n);
     for (uint32_t i = 0; i < n; ++i) {
       const uint32_t word = in.Get<uint32_t>("view word");
-      in.CheckIndex(word, m.mid_keys_.size(), "view word");
-      counts[v][i] = {word, in.Get<float>("view count")};
+      in.CheckIndex(word, m.mid_ids_.size(), "view word");
+      counts[v][i] = {word, in.Get<float>("view term frequency")};
     }
   }
   const uint32_t num_entities = in.Get<uint32_t>("entity count");
@@ -643,7 +641,7 @@ AppearanceModel AppearanceModel::Deserialize(std::string_view bytes, const std::
   for (uint32_t v = 0; v < num_views; ++v) {
     if (!m.views_[v].alive) continue;
     in.CheckIndex(m.views_[v].entity, num_entities, "view entity");
-    m.index_.AddView(v, counts[v]);
+    m.index_.RestoreView(v, counts[v]);
   }
   m.index_.Refresh();
   return m;

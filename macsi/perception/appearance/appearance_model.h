@@ -24,7 +24,6 @@
 #include <functional>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -32,6 +31,7 @@
 #include "macsi/perception/appearance/appearance_config.h"
 #include "macsi/perception/appearance/incremental_dictionary.h"
 #include "macsi/perception/appearance/inverted_index.h"
+#include "macsi/perception/appearance/key_table.h"
 #include "macsi/perception/appearance/low_level_features.h"
 #include "macsi/perception/appearance/mid_features.h"
 
@@ -176,6 +176,12 @@ class AppearanceModel {
   /// mattering to recognition.
   bool Forget(std::string_view label);
 
+  /// The mid-feature word counts a query made of these features would vote with (known words,
+  /// and per scoring channel the mass of unknown mid-features).
+  IndexQuery Describe(const LowLevelFeatures& features) const;
+  /// The mid-feature word counts of every stored view, by view id (empty for forgotten views).
+  std::vector<SparseCounts> ViewCounts() const { return index_.AllViewCounts(); }
+
   /// Labels of the known entities, sorted.
   std::vector<std::string> Labels() const;
   /// Known views of the entity labelled label (0 if unknown label).
@@ -225,9 +231,8 @@ class AppearanceModel {
   AppearanceConfig config_;
   IncrementalDictionary keypoint_words_;
   IncrementalDictionary colour_words_;
-  std::unordered_map<uint64_t, uint32_t> mid_ids_;  ///< mid-feature key -> mid word
-  std::vector<uint64_t> mid_keys_;                  ///< mid word -> key
-  std::vector<uint8_t> mid_kinds_;                  ///< mid word -> MidFeatureKind
+  KeyTable mid_ids_;                ///< mid-feature key <-> mid word
+  std::vector<uint8_t> mid_kinds_;  ///< mid word -> MidFeatureKind
   InvertedIndex index_;
   std::vector<ViewRecord> views_;      ///< by view id
   std::vector<EntityRecord> entities_; ///< by entity id

@@ -1,29 +1,19 @@
 #include "macsi/perception/appearance/inverted_index.h"
 
-#include <algorithm>
-
 #include "macsi/common/error.h"
 
 namespace macsi::appearance {
 
-namespace {
-
-auto PostingBefore() {
-  return [](const auto& p, uint32_t v) { return p.view < v; };
-}
-
-}  // namespace
-
 InvertedIndex::InvertedIndex(std::vector<float> channel_weights, bool sqrt_counts)
-    : weights_(std::move(channel_weights)), sqrt_counts_(sqrt_counts) {
+    : weights_(std::move(channel_weights)), sqrt_counts_(sqrt_counts), idf_by_df_(1, 0.f) {
   MACSI_CHECK(!weights_.empty() && weights_.size() <= 255);
   for (float w : weights_) MACSI_CHECK(w > 0, "channel weights must be positive");
 }
 
 void InvertedIndex::EnsureWord(uint32_t word) {
-  if (word >= postings_.size()) {
-    postings_.resize(word + 1);
-    idf_.resize(word + 1, 0.f);
+  if (word >= first_.size()) {
+    first_.resize(word + 1, Posting{kNoView, 0.f});
+    rest_.resize(word + 1, 0);
     channel_.resize(word + 1, 0);
   }
 }
@@ -34,70 +24,104 @@ void InvertedIndex::SetWordChannel(uint32_t word, int channel) {
   channel_[word] = static_cast<uint8_t>(channel);
 }
 
+uint32_t InvertedIndex::DocumentFrequency(uint32_t word) const {
+  if (word >= first_.size() || first_[word].view == kNoView) return 0;
+  return 1 + (rest_[word] ? static_cast<uint32_t>(lists_[rest_[word] - 1].size()) : 0u);
+}
+
 void InvertedIndex::AddView(uint32_t view, const SparseCounts& counts) {
   MACSI_CHECK(!HasView(view), "view ", view, " already indexed");
-  if (view >= views_.size()) {
-    views_.resize(view + 1);
-    norms_.resize(views_.size() * weights_.size(), 0.f);
-  }
-  views_[view].alive = true;
+  if (view >= alive_.size()) alive_.resize(view + 1, 0);
+  alive_[view] = 1;
   ++num_alive_;
   Accumulate(view, counts);
 }
 
-void InvertedIndex::Accumulate(uint32_t view, const SparseCounts& counts) {
-  MACSI_CHECK(HasView(view), "view ", view, " is not indexed");
-  for (const auto& [word, count] : counts) {
-    EnsureWord(word);
-    std::vector<Posting>& list = postings_[word];
-    auto it = std::lower_bound(list.begin(), list.end(), view, PostingBefore());
-    if (it != list.end() && it->view == view) {
-      it->count += count;
-    } else {
-      list.insert(it, {view, count});
-      ++num_postings_;
-    }
+void InvertedIndex::Add(uint32_t word, uint32_t view, float count, bool raw) {
+  EnsureWord(word);
+  const float tf = raw ? count : Tf(count);
+  Posting& first = first_[word];
+  if (first.view == kNoView) {
+    first = {view, tf};
+    ++num_postings_;
+    return;
+  }
+  if (first.view == view) {
+    first.tf = Tf(Count(first.tf) + count);
+    return;
+  }
+  if (!rest_[word]) {
+    lists_.emplace_back();
+    rest_[word] = static_cast<uint32_t>(lists_.size());
+  }
+  std::vector<Posting>& list = lists_[rest_[word] - 1];
+  if (view < first.view) {
+    // the new posting becomes the first one; the old first one leads the list
+    list.insert(list.begin(), first);
+    first = {view, tf};
+    ++num_postings_;
+    return;
+  }
+  auto it = std::lower_bound(list.begin(), list.end(), view, [](const Posting& p, uint32_t v) { return p.view < v; });
+  if (it != list.end() && it->view == view) {
+    it->tf = Tf(Count(it->tf) + count);
+  } else {
+    list.insert(it, {view, tf});
+    ++num_postings_;
   }
 }
 
+void InvertedIndex::Accumulate(uint32_t view, const SparseCounts& counts) {
+  MACSI_CHECK(HasView(view), "view ", view, " is not indexed");
+  for (const auto& [word, count] : counts) Add(word, view, count);
+}
+
 void InvertedIndex::RemoveViews(const std::vector<uint32_t>& views) {
-  std::vector<bool> drop(views_.size(), false);
+  std::vector<uint8_t> drop(alive_.size(), 0);
   for (uint32_t v : views) {
     if (!HasView(v)) continue;
-    drop[v] = true;
-    views_[v].alive = false;
+    drop[v] = 1;
+    alive_[v] = 0;
     --num_alive_;
   }
-  for (std::vector<Posting>& list : postings_) {
-    const size_t before = list.size();
-    list.erase(std::remove_if(list.begin(), list.end(), [&](const Posting& p) { return drop[p.view]; }),
-               list.end());
-    num_postings_ -= before - list.size();
+  std::vector<Posting> kept;
+  for (uint32_t w = 0; w < first_.size(); ++w) {
+    kept.clear();
+    ForEachPosting(w, [&](const Posting& p) {
+      if (!drop[p.view]) kept.push_back(p);
+    });
+    num_postings_ -= DocumentFrequency(w) - kept.size();
+    first_[w] = kept.empty() ? Posting{kNoView, 0.f} : kept[0];
+    if (rest_[w]) lists_[rest_[w] - 1].assign(kept.begin() + std::min<size_t>(1, kept.size()), kept.end());
   }
 }
 
 bool InvertedIndex::ViewHasWord(uint32_t view, uint32_t word) const {
-  if (word >= postings_.size()) return false;
-  const std::vector<Posting>& list = postings_[word];
-  auto it = std::lower_bound(list.begin(), list.end(), view, PostingBefore());
+  if (word >= first_.size() || first_[word].view == kNoView) return false;
+  if (first_[word].view == view) return true;
+  if (!rest_[word] || view < first_[word].view) return false;
+  const std::vector<Posting>& list = lists_[rest_[word] - 1];
+  auto it = std::lower_bound(list.begin(), list.end(), view, [](const Posting& p, uint32_t v) { return p.view < v; });
   return it != list.end() && it->view == view;
 }
 
-float InvertedIndex::UnknownIdf() const { return std::log((num_alive_ + 1.0f) / 0.5f); }
-
 void InvertedIndex::Refresh() {
   const size_t nc = weights_.size();
-  const float n = static_cast<float>(num_alive_);
-  std::vector<double> norm2(views_.size() * nc, 0.0);
-  for (size_t w = 0; w < postings_.size(); ++w) {
-    const std::vector<Posting>& list = postings_[w];
-    idf_[w] = std::log((n + 1.0f) / (static_cast<float>(list.size()) + 0.5f));
-    for (const Posting& p : list) {
-      const double x = Tf(p.count) * idf_[w];
-      norm2[p.view * nc + channel_[w]] += x * x;
-    }
+  const double n = num_alive_;
+  // IDF for every possible document frequency (the last entry serves unknown words: df 0)
+  idf_by_df_.assign(static_cast<size_t>(num_alive_) + 2, 0.f);
+  for (size_t df = 0; df < idf_by_df_.size(); ++df)
+    idf_by_df_[df] = static_cast<float>(std::log((n + 1.0) / (static_cast<double>(df) + 0.5)));
+  std::vector<double> norm2(alive_.size() * nc, 0.0);
+  for (uint32_t w = 0; w < first_.size(); ++w) {
+    const float idf = Idf(DocumentFrequency(w));
+    const uint8_t c = channel_[w];
+    ForEachPosting(w, [&](const Posting& p) {
+      const double x = p.tf * idf;
+      norm2[p.view * nc + c] += x * x;
+    });
   }
-  norms_.assign(views_.size() * nc, 0.f);
+  norms_.assign(alive_.size() * nc, 0.f);
   for (size_t i = 0; i < norm2.size(); ++i) norms_[i] = static_cast<float>(std::sqrt(norm2[i]));
 }
 
@@ -106,53 +130,56 @@ std::vector<ViewScore> InvertedIndex::Query(const IndexQuery& query, int max_res
   std::vector<ViewScore> out;
   if (num_alive_ == 0) return out;
   const size_t nc = weights_.size();
-  std::vector<float> acc(views_.size() * nc, 0.f);
-  std::vector<uint8_t> seen(views_.size(), 0);
-  std::vector<uint32_t> touched;
+  const size_t num_views = std::min(alive_.size(), norms_.size() / nc);
+  // dense accumulators, one array per channel: common words walk long posting lists in view
+  // order, so the writes stay sequential
+  std::vector<float> acc(num_views * nc, 0.f);
   std::vector<double> qnorm2(nc, 0.0);
-  const float unknown_idf = UnknownIdf();
+  const float unknown_idf = Idf(0);
   for (const auto& [word, count] : query.counts) {
     const float tq = Tf(count);
-    if (word >= postings_.size() || postings_[word].empty()) {
+    const uint32_t df = DocumentFrequency(word);
+    if (df == 0) {
       qnorm2[WordChannel(word)] += static_cast<double>(tq * unknown_idf) * (tq * unknown_idf);
       continue;
     }
-    const float idf = idf_[word];
+    const float idf = Idf(df);
     const float wq = tq * idf;
     const uint8_t c = channel_[word];
     qnorm2[c] += static_cast<double>(wq) * wq;
     const float wq_idf = wq * idf;
-    if (!(wq_idf > 0.f)) continue;
-    for (const Posting& p : postings_[word]) {
-      if (!seen[p.view]) {
-        seen[p.view] = 1;
-        touched.push_back(p.view);
+    float* a = acc.data() + c * num_views;
+    const Posting& first = first_[word];
+    if (first.view < num_views) a[first.view] += wq_idf * first.tf;
+    if (rest_[word]) {
+      const std::vector<Posting>& list = lists_[rest_[word] - 1];
+      if (list.back().view < num_views) {
+        for (const Posting& p : list) a[p.view] += wq_idf * p.tf;
+      } else {
+        for (const Posting& p : list)
+          if (p.view < num_views) a[p.view] += wq_idf * p.tf;  // later views: not refreshed yet
       }
-      acc[p.view * nc + c] += wq_idf * Tf(p.count);
     }
   }
   for (size_t c = 0; c < nc && c < query.unknown.size(); ++c)
     qnorm2[c] += static_cast<double>(Tf(1.f) * unknown_idf) * (Tf(1.f) * unknown_idf) * query.unknown[c];
 
-  // channels the query has evidence in share the score by their weights
-  std::vector<float> qnorm(nc, 0.f), share(nc, 0.f);
+  // the channels the query has evidence in share the score by their weights
+  std::vector<float> scale(nc, 0.f);
   double total_weight = 0;
-  for (size_t c = 0; c < nc; ++c) {
-    qnorm[c] = static_cast<float>(std::sqrt(qnorm2[c]));
-    if (qnorm[c] > 0) total_weight += weights_[c];
-  }
+  for (size_t c = 0; c < nc; ++c)
+    if (qnorm2[c] > 0) total_weight += weights_[c];
   if (total_weight <= 0) return out;
-  for (size_t c = 0; c < nc; ++c) share[c] = qnorm[c] > 0 ? static_cast<float>(weights_[c] / total_weight) : 0.f;
+  for (size_t c = 0; c < nc; ++c)
+    if (qnorm2[c] > 0) scale[c] = static_cast<float>(weights_[c] / total_weight / std::sqrt(qnorm2[c]));
 
-  out.reserve(touched.size());
-  for (uint32_t v : touched) {
-    if (filter && !filter(v)) continue;
+  for (uint32_t v = 0; v < num_views; ++v) {
     float s = 0;
     for (size_t c = 0; c < nc; ++c) {
-      const float vn = norms_[v * nc + c];
-      if (share[c] > 0 && vn > 0 && acc[v * nc + c] > 0) s += share[c] * acc[v * nc + c] / (qnorm[c] * vn);
+      const float x = acc[c * num_views + v];
+      if (x > 0) s += scale[c] * x / norms_[v * nc + c];
     }
-    if (s > 0) out.push_back({v, std::min(1.f, s)});
+    if (s > 0 && (!filter || filter(v))) out.push_back({v, std::min(1.f, s)});
   }
   auto better = [](const ViewScore& a, const ViewScore& b) {
     return a.score > b.score || (a.score == b.score && a.view < b.view);
@@ -167,16 +194,32 @@ std::vector<ViewScore> InvertedIndex::Query(const IndexQuery& query, int max_res
 }
 
 std::vector<SparseCounts> InvertedIndex::AllViewCounts() const {
-  std::vector<SparseCounts> out(views_.size());
-  for (size_t w = 0; w < postings_.size(); ++w)
-    for (const Posting& p : postings_[w]) out[p.view].push_back({static_cast<uint32_t>(w), p.count});
+  std::vector<SparseCounts> out(alive_.size());
+  for (uint32_t w = 0; w < first_.size(); ++w)
+    ForEachPosting(w, [&](const Posting& p) { out[p.view].push_back({w, Count(p.tf)}); });
   return out;
 }
 
+std::vector<SparseCounts> InvertedIndex::AllViewTf() const {
+  std::vector<SparseCounts> out(alive_.size());
+  for (uint32_t w = 0; w < first_.size(); ++w)
+    ForEachPosting(w, [&](const Posting& p) { out[p.view].push_back({w, p.tf}); });
+  return out;
+}
+
+void InvertedIndex::RestoreView(uint32_t view, const SparseCounts& tf_values) {
+  MACSI_CHECK(!HasView(view), "view ", view, " already indexed");
+  if (view >= alive_.size()) alive_.resize(view + 1, 0);
+  alive_[view] = 1;
+  ++num_alive_;
+  for (const auto& [word, tf] : tf_values) Add(word, view, tf, /*raw=*/true);
+}
+
 size_t InvertedIndex::MemoryBytes() const {
-  size_t bytes = postings_.capacity() * sizeof(std::vector<Posting>) + idf_.capacity() * sizeof(float) +
-                 channel_.capacity() + views_.capacity() * sizeof(ViewFlag) + norms_.capacity() * sizeof(float);
-  for (const auto& list : postings_) bytes += list.capacity() * sizeof(Posting);
+  size_t bytes = first_.capacity() * sizeof(Posting) + rest_.capacity() * sizeof(uint32_t) +
+                 lists_.capacity() * sizeof(std::vector<Posting>) + channel_.capacity() +
+                 idf_by_df_.capacity() * sizeof(float) + norms_.capacity() * sizeof(float) + alive_.capacity();
+  for (const auto& list : lists_) bytes += list.capacity() * sizeof(Posting);
   return bytes;
 }
 
