@@ -23,6 +23,15 @@ macsi_cc_library(
   DEPS macsi::sim
 )
 
+# The caregiver's hand: minimum-jerk motion of the mocap hand and the contact-gated grasp
+# (sim/ and caregiver/ only, like the world query).
+macsi_cc_library(
+  NAME sim_caregiver_hand
+  HDRS caregiver_hand.h
+  SRCS caregiver_hand.cc
+  DEPS macsi::sim
+)
+
 macsi_cc_library(
   NAME sim_ground_truth
   HDRS ground_truth.h

@@ -173,14 +173,14 @@
 
     <!-- ===== the caregiver's hand and forearm: kinematic (mocap), skin coloured ===== -->
     <body name="caregiver_hand" mocap="true" pos="1.2 0 0.35" childclass="caregiver">
-      <geom name="cg_forearm" type="capsule" fromto="0.09 0 0.02 0.42 0 0.1" size="0.035" material="sleeve"/>
+      <geom name="cg_forearm" type="capsule" fromto="0.08 0 0.025 0.34 0 0.21" size="0.035" material="sleeve"/>
       <geom name="cg_palm" type="box" pos="0 0 0" size="0.05 0.045 0.016" material="skin"/>
       <geom name="cg_thumb" type="capsule" fromto="0.01 0.045 -0.005 -0.03 0.07 -0.035" size="0.011" material="skin"/>
       <geom name="cg_finger1" type="capsule" fromto="-0.05 0.03 -0.004 -0.09 0.03 -0.03" size="0.0095" material="skin"/>
       <geom name="cg_finger2" type="capsule" fromto="-0.05 0.01 -0.004 -0.095 0.01 -0.03" size="0.0095" material="skin"/>
       <geom name="cg_finger3" type="capsule" fromto="-0.05 -0.01 -0.004 -0.092 -0.01 -0.03" size="0.0095" material="skin"/>
       <geom name="cg_finger4" type="capsule" fromto="-0.045 -0.03 -0.004 -0.08 -0.03 -0.028" size="0.0085" material="skin"/>
-      <site name="caregiver_grasp" pos="-0.04 0 -0.05" size="0.005" rgba="0 0 0 0"/>
+      <site name="caregiver_grasp" pos="-0.02 0 -0.018" size="0.005" rgba="0 0 0 0"/>
     </body>
   </worldbody>
 
