@@ -111,6 +111,24 @@ class SpdlogConsumer : public dds::LogConsumer {
 };
 }  // namespace
 
+// Fast DDS 2.9 derives a participant's ports (UDP and shared memory alike) from its
+// participant id: 7400 + 250 * domain + 10 (+1 for user data) + 2 * id. A process that starts
+// on the id of a killed one resets the killed one's shared-memory port, and live peers that
+// still hold the old port never reach the new process (fixed upstream after 2.9). So pick the
+// lowest id whose ports have no file in /dev/shm at all: neither live nor left by a dead process.
+int ChooseParticipantId(int domain_id, int max_ids) {
+  std::error_code ec;
+  for (int id = 0; id < max_ids; ++id) {
+    const int meta = 7400 + 250 * domain_id + 10 + 2 * id;
+    bool used = false;
+    for (int port : {meta, meta + 1})
+      for (const char* suffix : {"", "_el", "_sl"})
+        used = used || std::filesystem::exists("/dev/shm/fastrtps_port" + std::to_string(port) + suffix, ec);
+    if (!used) return id;
+  }
+  return -1;  // Fast DDS chooses
+}
+
 // The one place that touches Fast DDS's process-wide factory and log.
 dds::DomainParticipantFactory& Factory() {
   static const bool log_set = [] {
@@ -183,6 +201,7 @@ ParticipantImpl::ParticipantImpl(Participant* owner, const std::string& name, in
     for (const auto& p : tc.peers) b.initialPeersList.push_back(Udp(p));
   b.avoid_builtin_multicast = true;
 
+  q.wire_protocol().participant_id = ChooseParticipantId(domain_id, tc.max_participants_per_host);
   participant_ = Factory().create_participant(domain_id, q, listener_.get(), dds::StatusMask::none());
   if (!participant_) Fail("middleware: cannot create a DDS participant '", name, "' on domain ", domain_id);
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
