@@ -349,6 +349,8 @@ BagRgbdSource::BagRgbdSource(const std::filesystem::path& bag, const RgbdTopics&
   reader_.Rewind(only);
 }
 
+BagRgbdSource::~BagRgbdSource() = default;
+
 std::string BagRgbdSource::Describe() const { return "bag:" + path_.string(); }
 
 std::optional<RgbdFrame> BagRgbdSource::Assemble(Partial& p) {

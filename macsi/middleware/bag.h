@@ -109,6 +109,7 @@ class BagReader {
 class BagRgbdSource : public RgbdSource {
  public:
   explicit BagRgbdSource(const std::filesystem::path& bag, const RgbdTopics& topics = {});
+  ~BagRgbdSource() override;
   std::optional<RgbdFrame> Next() override;
   std::string Describe() const override;
   int64_t skipped() const { return skipped_; }

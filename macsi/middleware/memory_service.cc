@@ -48,7 +48,7 @@ MemoryServer::MemoryServer(Participant& p, memory::EpisodicMemory& memory, const
       p, t.request_topic(),
       [this](msg::MemoryRequest&& r, const SampleInfo&) {
         const msg::MemoryReply reply = Handle(r);
-        if (!replies_->Publish(reply)) spdlog::warn("memory: reply to {}#{} not sent", r.client, r.sequence);
+        if (!replies_->Publish(reply)) spdlog::warn("memory: reply to {}#{} not sent", r.client, r.sequence_number);
       },
       ServiceQos());
 }
@@ -67,7 +67,7 @@ msg::MemoryReply MemoryServer::Handle(const msg::MemoryRequest& r) {
   std::lock_guard lock(mutex_);
   msg::MemoryReply reply;
   reply.client = r.client;
-  reply.sequence = r.sequence;
+  reply.sequence_number = r.sequence_number;
   try {
     switch (r.op) {
       case msg::kMemoryUpsert: memory_.Upsert(FromMessage(r.entity)); break;
@@ -95,7 +95,7 @@ msg::MemoryReply MemoryServer::Handle(const msg::MemoryRequest& r) {
   } catch (const std::exception& e) {
     reply.ok = false;
     reply.error = e.what();
-    spdlog::error("memory: request {}#{} failed: {}", r.client, r.sequence, e.what());
+    spdlog::error("memory: request {}#{} failed: {}", r.client, r.sequence_number, e.what());
   }
   ++handled_;
   return reply;
@@ -113,7 +113,7 @@ MemoryClient::MemoryClient(Participant& p, const std::string& name, const Memory
         if (r.client != name_) return;  // another client's reply
         {
           std::lock_guard lock(mutex_);
-          replies_by_sequence_[r.sequence] = std::move(r);
+          replies_by_sequence_[r.sequence_number] = std::move(r);
         }
         replied_.notify_all();
       },
@@ -134,7 +134,7 @@ std::optional<msg::MemoryReply> MemoryClient::Call(msg::MemoryRequest r) {
   r.client = name_;
   {
     std::lock_guard lock(mutex_);
-    r.sequence = next_sequence_++;
+    r.sequence_number = next_sequence_++;
   }
   const auto seconds = [](double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); };
   const Clock::time_point deadline = Clock::now() + seconds(config_.timeout_s);
@@ -143,9 +143,9 @@ std::optional<msg::MemoryReply> MemoryClient::Call(msg::MemoryRequest r) {
     if (requests_->MatchedSubscribers() > 0) requests_->Publish(r);
     std::unique_lock lock(mutex_);
     const Clock::time_point retry = std::min(deadline, Clock::now() + seconds(config_.retry_period_s));
-    if (replied_.wait_until(lock, retry, [&] { return replies_by_sequence_.count(r.sequence) > 0; })) {
-      msg::MemoryReply reply = std::move(replies_by_sequence_[r.sequence]);
-      replies_by_sequence_.erase(r.sequence);
+    if (replied_.wait_until(lock, retry, [&] { return replies_by_sequence_.count(r.sequence_number) > 0; })) {
+      msg::MemoryReply reply = std::move(replies_by_sequence_[r.sequence_number]);
+      replies_by_sequence_.erase(r.sequence_number);
       return reply;
     }
   }

@@ -413,7 +413,7 @@ void Read(CdrReader& r, EntityRecord* m) {
 
 void Write(CdrWriter& w, const MemoryRequest& m) {
   w.String(m.client);
-  w.Primitive(m.sequence);
+  w.Primitive(m.sequence_number);
   w.Primitive(m.op);
   Write(w, m.entity);
   w.Primitive(m.id);
@@ -423,7 +423,7 @@ void Write(CdrWriter& w, const MemoryRequest& m) {
 }
 void Read(CdrReader& r, MemoryRequest* m) {
   r.String(&m->client, "memory_request.client", 256);
-  r.Primitive(&m->sequence, "memory_request.sequence");
+  r.Primitive(&m->sequence_number, "memory_request.sequence_number");
   r.Primitive(&m->op, "memory_request.op");
   Read(r, &m->entity);
   r.Primitive(&m->id, "memory_request.id");
@@ -436,7 +436,7 @@ void Read(CdrReader& r, MemoryRequest* m) {
 
 void Write(CdrWriter& w, const MemoryReply& m) {
   w.String(m.client);
-  w.Primitive(m.sequence);
+  w.Primitive(m.sequence_number);
   w.Bool(m.ok);
   w.String(m.error);
   w.Bool(m.found);
@@ -448,7 +448,7 @@ void Write(CdrWriter& w, const MemoryReply& m) {
 }
 void Read(CdrReader& r, MemoryReply* m) {
   r.String(&m->client, "memory_reply.client", 256);
-  r.Primitive(&m->sequence, "memory_reply.sequence");
+  r.Primitive(&m->sequence_number, "memory_reply.sequence_number");
   r.Bool(&m->ok, "memory_reply.ok");
   r.String(&m->error, "memory_reply.error", 65536);
   r.Bool(&m->found, "memory_reply.found");

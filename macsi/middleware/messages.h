@@ -262,7 +262,7 @@ enum : uint8_t {
 struct MemoryRequest {
   static constexpr std::string_view kRosType = "macsi_msgs/msg/MemoryRequest";
   std::string client;      ///< the requesting client's unique name
-  uint64_t sequence = 0;   ///< per client, increasing
+  uint64_t sequence_number = 0;   ///< per client, increasing
   uint8_t op = 0;
   EntityRecord entity;     ///< upsert
   int64_t id = 0;          ///< remove, get_entity
@@ -275,7 +275,7 @@ struct MemoryRequest {
 struct MemoryReply {
   static constexpr std::string_view kRosType = "macsi_msgs/msg/MemoryReply";
   std::string client;
-  uint64_t sequence = 0;
+  uint64_t sequence_number = 0;
   bool ok = false;         ///< the update is durable / the query succeeded
   std::string error;
   bool found = false;      ///< get_entity, get_labelled
