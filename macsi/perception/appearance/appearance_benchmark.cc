@@ -116,9 +116,7 @@ const BigIndex& GetBigIndex() {
     const Fixture& f = Get();
     const RecognitionConfig& rc = f.model.config().recognition;
     auto b = std::make_unique<BigIndex>();
-    b->index = InvertedIndex({static_cast<float>(rc.keypoint_weight), static_cast<float>(rc.keypoint_colour_weight),
-                              static_cast<float>(rc.colour_weight)},
-                             rc.sqrt_counts);
+    b->index = InvertedIndex(ScoringChannelWeights(rc), rc.sqrt_counts);
     const std::vector<SparseCounts> views = f.model.ViewCounts();
     uint32_t vocabulary = 0;
     std::vector<int> df;
@@ -133,7 +131,11 @@ const BigIndex& GetBigIndex() {
     for (int r = 0; r < replicas; ++r) {
       for (const SparseCounts& v : views) {
         SparseCounts c;
-        for (const auto& [w, n] : v) c.push_back({df[w] >= 3 ? w : w + static_cast<uint32_t>(r) * vocabulary, n});
+        for (const auto& [w, n] : v) {
+          const uint32_t word = df[w] >= 3 ? w : w + static_cast<uint32_t>(r) * vocabulary;
+          b->index.SetWordChannel(word, f.model.index().WordChannel(w));
+          c.push_back({word, n});
+        }
         std::sort(c.begin(), c.end());
         b->index.AddView(id++, c);
       }

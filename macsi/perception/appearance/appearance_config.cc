@@ -26,6 +26,7 @@ void VisitKeypoints(KeypointConfig& c, V& v) {
   v("sift_edge_threshold", c.sift_edge_threshold);
   v("orb_fast_threshold", c.orb_fast_threshold);
   v("orb_upscale", c.orb_upscale);
+  v("orb_patch_size", c.orb_patch_size);
 }
 template <typename V>
 void VisitSuperpixels(SuperpixelConfig& c, V& v) {
@@ -163,6 +164,7 @@ void AppearanceConfig::Validate() const {
   Positive("keypoints.sift_edge_threshold", keypoints.sift_edge_threshold);
   AtLeast("keypoints.orb_fast_threshold", keypoints.orb_fast_threshold, 1);
   AtLeast("keypoints.orb_upscale", keypoints.orb_upscale, 1);
+  AtLeast("keypoints.orb_patch_size", keypoints.orb_patch_size, 7);
   AtLeast("superpixels.num_superpixels", superpixels.num_superpixels, 4);
   AtLeast("superpixels.num_levels", superpixels.num_levels, 1);
   AtLeast("superpixels.iterations", superpixels.iterations, 1);

@@ -40,6 +40,7 @@ struct KeypointConfig {
   double sift_edge_threshold = 10;        ///< OpenCV SIFT edgeThreshold
   int orb_fast_threshold = 10;            ///< OpenCV ORB fastThreshold
   double orb_upscale = 2.0;               ///< ORB runs on the crop enlarged by this factor
+  int orb_patch_size = 31;                ///< OpenCV ORB patchSize (and edgeThreshold), pixels of the enlarged crop
 };
 
 /// Superpixel colour (the paper's second low-level feature).

@@ -55,12 +55,13 @@ int Channel(MidFeatureKind kind) {
   return 0;
 }
 
-std::vector<float> ChannelWeights(const RecognitionConfig& rc) {
+
+}  // namespace
+
+std::vector<float> ScoringChannelWeights(const RecognitionConfig& rc) {
   return {static_cast<float>(rc.keypoint_weight), static_cast<float>(rc.keypoint_colour_weight),
           static_cast<float>(rc.colour_weight)};
 }
-
-}  // namespace
 
 AppearanceModel::AppearanceModel(AppearanceConfig config)
     : config_((config.Validate(), config)),
@@ -71,7 +72,7 @@ AppearanceModel::AppearanceModel(AppearanceConfig config)
                       config_.dictionary, Rng::Stream(config_.seed, "keypoint_words").NextU64()),
       colour_words_(3, config_.dictionary.colour_word_radius, config_.dictionary,
                     Rng::Stream(config_.seed, "colour_words").NextU64()),
-      index_(ChannelWeights(config_.recognition), config_.recognition.sqrt_counts) {}
+      index_(ScoringChannelWeights(config_.recognition), config_.recognition.sqrt_counts) {}
 
 LowLevelFeatures AppearanceModel::Extract(const AppearanceInput& input) const {
   return ExtractLowLevelFeatures(input, config_);

@@ -132,6 +132,10 @@ struct ModelStats {
   }
 };
 
+/// The weights of the inverted index's scoring channels (keypoint, keypoint-colour, colour), in
+/// that order.
+std::vector<float> ScoringChannelWeights(const RecognitionConfig& config);
+
 class AppearanceModel {
  public:
   /// Validates config (throws macsi::Error on an out-of-range field).
@@ -181,6 +185,9 @@ class AppearanceModel {
   IndexQuery Describe(const LowLevelFeatures& features) const;
   /// The mid-feature word counts of every stored view, by view id (empty for forgotten views).
   std::vector<SparseCounts> ViewCounts() const { return index_.AllViewCounts(); }
+
+  /// The inverted index of views (read-only, for measurements).
+  const InvertedIndex& index() const { return index_; }
 
   /// Labels of the known entities, sorted.
   std::vector<std::string> Labels() const;

@@ -80,8 +80,8 @@ void DetectKeypoints(const cv::Mat& grey, const cv::Mat& mask, const CropFrame& 
     cv::Mat big, big_mask;
     cv::resize(grey, big, cv::Size(), upscale, upscale, cv::INTER_LINEAR);
     cv::resize(mask, big_mask, big.size(), 0, 0, cv::INTER_NEAREST);
-    cv::Ptr<cv::ORB> orb = cv::ORB::create(cfg.max_keypoints, 1.2f, 8, 31, 0, 2,
-                                           cv::ORB::HARRIS_SCORE, 31, cfg.orb_fast_threshold);
+    cv::Ptr<cv::ORB> orb = cv::ORB::create(cfg.max_keypoints, 1.2f, 8, cfg.orb_patch_size, 0, 2,
+                                           cv::ORB::HARRIS_SCORE, cfg.orb_patch_size, cfg.orb_fast_threshold);
     cv::Mat binary;
     orb->detectAndCompute(big, big_mask, kps, binary);
     desc = binary.empty() ? cv::Mat(0, 256, CV_32F) : UnpackBits(binary);
