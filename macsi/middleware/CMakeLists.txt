@@ -46,7 +46,7 @@ macsi_cc_test(
   DEPS macsi::middleware
 )
 
-foreach(t transport memory_node launch bag)
+foreach(t transport memory_node launch bag multihost)
   macsi_cc_test(
     NAME middleware_${t}_test
     SRCS test/${t}_test.cc

@@ -38,6 +38,7 @@ void ReadParticipantConfig(YamlReader& r, ParticipantConfig* c) {
     t.Read("peers", &tc.peers);
     t.Read("shared_memory", &tc.shared_memory);
     t.Read("shm_segment_bytes", &tc.shm_segment_bytes);
+    t.Read("udp_socket_buffer_bytes", &tc.udp_socket_buffer_bytes);
     t.Read("lease_duration_s", &tc.lease_duration_s);
     t.Read("announcement_period_s", &tc.announcement_period_s);
     t.Read("max_participants_per_host", &tc.max_participants_per_host);
@@ -180,11 +181,13 @@ ParticipantImpl::ParticipantImpl(Participant* owner, const std::string& name, in
     q.transport().user_transports.push_back(shm);
   }
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->receiveBufferSize = tc.udp_socket_buffer_bytes;
+  udp->sendBufferSize = tc.udp_socket_buffer_bytes;
   udp->maxInitialPeersRange = static_cast<uint32_t>(tc.max_participants_per_host);
-  std::vector<std::string> interfaces = {"127.0.0.1"};
-  if (!tc.loopback_only)
-    for (const auto& a : tc.interfaces)
-      if (a != "127.0.0.1") interfaces.push_back(a);
+  // loopback only, or exactly the interfaces listed (a loopback locator offered to another host
+  // is useless and its sends fail)
+  const std::vector<std::string> interfaces =
+      tc.loopback_only ? std::vector<std::string>{"127.0.0.1"} : tc.interfaces;
   udp->interfaceWhiteList = interfaces;
   q.transport().user_transports.push_back(udp);
 
@@ -195,8 +198,9 @@ ParticipantImpl::ParticipantImpl(Participant* owner, const std::string& name, in
   b.metatrafficMulticastLocatorList.clear();
   b.metatrafficUnicastLocatorList.clear();
   for (const auto& a : interfaces) b.metatrafficUnicastLocatorList.push_back(Udp(a));
+  // peers on this host are found through our own addresses, the others through theirs
   b.initialPeersList.clear();
-  b.initialPeersList.push_back(Udp("127.0.0.1"));
+  for (const auto& a : interfaces) b.initialPeersList.push_back(Udp(a));
   if (!tc.loopback_only)
     for (const auto& p : tc.peers) b.initialPeersList.push_back(Udp(p));
   b.avoid_builtin_multicast = true;

@@ -30,7 +30,8 @@ namespace macsi::middleware {
 struct TransportConfig {
   /// Loopback only (the default): refuse every other interface.
   bool loopback_only = true;
-  /// Multi-host (loopback_only false): IPv4 addresses of this host's interfaces to use.
+  /// Multi-host (loopback_only false): IPv4 addresses of this host's interfaces to use (only
+  /// these: add 127.0.0.1 to keep loopback too).
   std::vector<std::string> interfaces;
   /// Multi-host: IPv4 addresses of the other hosts (unicast discovery, no multicast).
   std::vector<std::string> peers;
@@ -39,6 +40,9 @@ struct TransportConfig {
   /// Shared-memory segment per participant, bytes: holds several 640x480 RGB-D frames
   /// (2.15 MB each) in flight; see README.md for the measurements behind the default.
   uint32_t shm_segment_bytes = 32u << 20;
+  /// UDP socket buffers, bytes (the kernel caps them at net.core.rmem_max / wmem_max): a
+  /// 2 MB frame arrives as ~35 fragments in one burst.
+  uint32_t udp_socket_buffer_bytes = 4u << 20;
   /// Participant lease: a peer that stops announcing itself is declared dead after this, s.
   double lease_duration_s = 1.0;
   /// Period of the participant announcements, s (a fraction of the lease).

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
       c.frames = std::stoi(Arg(argc, argv, "--frames", "90"));
       c.rate_hz = std::stod(Arg(argc, argv, "--rate", "30"));
       c.keep_all = Flag(argc, argv, "--keep-all");
+      c.wait_subscriber_s = std::stod(Arg(argc, argv, "--wait", "20"));
       const int sent = mw::SendFrames(p, c);
       std::printf("sent %d\n", sent);
       std::fflush(stdout);
