@@ -21,12 +21,13 @@ inline constexpr std::array<std::string_view, 20> kRobotJoints = {
 };
 
 /// Home posture (rad; fingers in m of opening per finger): torso slightly leaning forward, head
-/// looking down at the table, forearms horizontal beside the
-/// chest, hands open above the table's near edge, out of the workspace.
+/// looking down at the table, upper arms out to the sides, forearms raised, hands open and
+/// pointing forward about 0.24 m above the table beside the workspace (grasp points at
+/// x 0.24, y ±0.26), clear of objects rolling across the table.
 inline constexpr std::array<double, 20> kHomePosture = {
     0.0, 0.1, 0.0, 0.6,             //
-    -0.1, 0.4, 0.0, -1.6, 0.0, 0.0, 0.0, 0.05,  //
-    -0.1, 0.4, 0.0, -1.6, 0.0, 0.0, 0.0, 0.05,
+    0.1, 0.5, 0.3, -2.1, 0.0, 0.4, 0.0, 0.05,  //
+    0.1, 0.5, 0.3, -2.1, 0.0, 0.4, 0.0, 0.05,
 };
 
 /// Storage shelf slot k (robot frame x, y on z = 0), out of the overhead sensor's view.

@@ -89,10 +89,10 @@
       <body name="torso" pos="0 0 0">
         <joint name="torso_yaw" axis="0 0 1" range="-40 40"/>
         <joint name="torso_pitch" axis="0 1 0" range="-10 35"/>
-        <inertial pos="-0.04 0 0.15" mass="3" diaginertia="0.03 0.03 0.02"/>
-        <geom name="chest" type="capsule" fromto="-0.05 0 0.04 -0.05 0 0.24" size="0.075" material="robot_shell"/>
-        <geom name="shoulders" type="capsule" fromto="-0.04 -0.11 0.27 -0.04 0.11 0.27" size="0.035" material="robot_shell"/>
-        <body name="head" pos="-0.03 0 0.36">
+        <inertial pos="-0.04 0 0.18" mass="3" diaginertia="0.035 0.035 0.02"/>
+        <geom name="chest" type="capsule" fromto="-0.05 0 0.04 -0.05 0 0.31" size="0.075" material="robot_shell"/>
+        <geom name="shoulders" type="capsule" fromto="-0.04 -0.11 0.34 -0.04 0.11 0.34" size="0.035" material="robot_shell"/>
+        <body name="head" pos="-0.03 0 0.43">
           <joint name="neck_pan" axis="0 0 1" range="-60 60"/>
           <joint name="neck_tilt" axis="0 1 0" range="-20 60"/>
           <inertial pos="0 0 0.02" mass="0.6" diaginertia="0.002 0.002 0.002"/>
@@ -104,23 +104,23 @@
         </body>
 
         <!-- left arm (y > 0). q = 0: arm hanging down. -->
-        <body name="l_upper_arm" pos="-0.04 0.14 0.27">
+        <body name="l_upper_arm" pos="-0.04 0.14 0.34">
           <joint name="l_shoulder_pitch" axis="0 1 0" range="-170 40"/>
           <joint name="l_shoulder_roll" axis="1 0 0" range="-15 110"/>
           <joint name="l_shoulder_yaw" axis="0 0 1" range="-90 90"/>
-          <inertial pos="0 0 -0.09" mass="0.5" diaginertia="0.002 0.002 0.0004"/>
-          <geom name="l_upper_arm" type="capsule" fromto="0 0 0 0 0 -0.18" size="0.03" material="robot_shell"/>
-          <body name="l_forearm" pos="0 0 -0.18">
+          <inertial pos="0 0 -0.11" mass="0.5" diaginertia="0.002 0.002 0.0004"/>
+          <geom name="l_upper_arm" type="capsule" fromto="0 0 0 0 0 -0.22" size="0.03" material="robot_shell"/>
+          <body name="l_forearm" pos="0 0 -0.22">
             <joint name="l_elbow" axis="0 1 0" range="-140 0"/>
-            <inertial pos="0 0 -0.08" mass="0.3" diaginertia="0.001 0.001 0.0002"/>
-            <geom name="l_forearm" class="hand" type="capsule" fromto="0 0 0 0 0 -0.16" size="0.025" material="robot_shell"/>
-            <body name="l_hand" pos="0 0 -0.16">
+            <inertial pos="0 0 -0.1" mass="0.3" diaginertia="0.001 0.001 0.0002"/>
+            <geom name="l_forearm" class="hand" type="capsule" fromto="0 0 0 0 0 -0.2" size="0.025" material="robot_shell"/>
+            <body name="l_hand" pos="0 0 -0.2">
               <joint name="l_wrist_prosup" axis="0 0 1" range="-90 90"/>
-              <joint name="l_wrist_pitch" axis="0 1 0" range="-80 80"/>
+              <joint name="l_wrist_pitch" axis="0 1 0" range="-95 95"/>
               <joint name="l_wrist_yaw" axis="1 0 0" range="-45 45"/>
               <inertial pos="0 0 -0.05" mass="0.2" diaginertia="0.0004 0.0004 0.0002"/>
               <site name="l_wrist_ft" pos="0 0 0"/>
-              <geom name="l_palm" class="hand" type="box" pos="0 0 -0.035" size="0.03 0.07 0.022"/>
+              <geom name="l_palm" class="hand" type="box" pos="0 0 -0.035" size="0.03 0.02 0.022"/>
               <site name="l_grasp" pos="0 0 -0.105" size="0.005" rgba="1 0 0 0"/>
               <body name="l_finger_a" pos="0 0 -0.06">
                 <joint name="l_finger_a" class="pad" axis="0 1 0" range="0 0.06"/>
@@ -137,23 +137,23 @@
         </body>
 
         <!-- right arm (y < 0), mirrored: the same joint sign means the mirrored motion. -->
-        <body name="r_upper_arm" pos="-0.04 -0.14 0.27">
+        <body name="r_upper_arm" pos="-0.04 -0.14 0.34">
           <joint name="r_shoulder_pitch" axis="0 1 0" range="-170 40"/>
           <joint name="r_shoulder_roll" axis="-1 0 0" range="-15 110"/>
           <joint name="r_shoulder_yaw" axis="0 0 -1" range="-90 90"/>
-          <inertial pos="0 0 -0.09" mass="0.5" diaginertia="0.002 0.002 0.0004"/>
-          <geom name="r_upper_arm" type="capsule" fromto="0 0 0 0 0 -0.18" size="0.03" material="robot_shell"/>
-          <body name="r_forearm" pos="0 0 -0.18">
+          <inertial pos="0 0 -0.11" mass="0.5" diaginertia="0.002 0.002 0.0004"/>
+          <geom name="r_upper_arm" type="capsule" fromto="0 0 0 0 0 -0.22" size="0.03" material="robot_shell"/>
+          <body name="r_forearm" pos="0 0 -0.22">
             <joint name="r_elbow" axis="0 1 0" range="-140 0"/>
-            <inertial pos="0 0 -0.08" mass="0.3" diaginertia="0.001 0.001 0.0002"/>
-            <geom name="r_forearm" class="hand" type="capsule" fromto="0 0 0 0 0 -0.16" size="0.025" material="robot_shell"/>
-            <body name="r_hand" pos="0 0 -0.16">
+            <inertial pos="0 0 -0.1" mass="0.3" diaginertia="0.001 0.001 0.0002"/>
+            <geom name="r_forearm" class="hand" type="capsule" fromto="0 0 0 0 0 -0.2" size="0.025" material="robot_shell"/>
+            <body name="r_hand" pos="0 0 -0.2">
               <joint name="r_wrist_prosup" axis="0 0 -1" range="-90 90"/>
-              <joint name="r_wrist_pitch" axis="0 1 0" range="-80 80"/>
+              <joint name="r_wrist_pitch" axis="0 1 0" range="-95 95"/>
               <joint name="r_wrist_yaw" axis="-1 0 0" range="-45 45"/>
               <inertial pos="0 0 -0.05" mass="0.2" diaginertia="0.0004 0.0004 0.0002"/>
               <site name="r_wrist_ft" pos="0 0 0"/>
-              <geom name="r_palm" class="hand" type="box" pos="0 0 -0.035" size="0.03 0.07 0.022"/>
+              <geom name="r_palm" class="hand" type="box" pos="0 0 -0.035" size="0.03 0.02 0.022"/>
               <site name="r_grasp" pos="0 0 -0.105" size="0.005" rgba="1 0 0 0"/>
               <body name="r_finger_a" pos="0 0 -0.06">
                 <joint name="r_finger_a" class="pad" axis="0 -1 0" range="0 0.06"/>
@@ -199,17 +199,17 @@
     <position name="l_shoulder_yaw" joint="l_shoulder_yaw" class="robot" ctrlrange="-1.57 1.57" kp="60"/>
     <position name="l_elbow" joint="l_elbow" class="robot" ctrlrange="-2.44 0" kp="80"/>
     <position name="l_wrist_prosup" joint="l_wrist_prosup" class="robot" ctrlrange="-1.57 1.57" kp="20" forcerange="-8 8"/>
-    <position name="l_wrist_pitch" joint="l_wrist_pitch" class="robot" ctrlrange="-1.4 1.4" kp="20" forcerange="-8 8"/>
+    <position name="l_wrist_pitch" joint="l_wrist_pitch" class="robot" ctrlrange="-1.66 1.66" kp="20" forcerange="-8 8"/>
     <position name="l_wrist_yaw" joint="l_wrist_yaw" class="robot" ctrlrange="-0.79 0.79" kp="20" forcerange="-8 8"/>
-    <position name="l_hand" joint="l_finger_a" class="robot" ctrlrange="0 0.06" kp="300" forcerange="-12 12"/>
+    <position name="l_hand" joint="l_finger_a" class="robot" ctrlrange="-0.04 0.06" kp="300" forcerange="-12 12"/>
     <position name="r_shoulder_pitch" joint="r_shoulder_pitch" class="robot" ctrlrange="-2.97 0.7" kp="120" forcerange="-40 40"/>
     <position name="r_shoulder_roll" joint="r_shoulder_roll" class="robot" ctrlrange="-0.26 1.92" kp="120" forcerange="-40 40"/>
     <position name="r_shoulder_yaw" joint="r_shoulder_yaw" class="robot" ctrlrange="-1.57 1.57" kp="60"/>
     <position name="r_elbow" joint="r_elbow" class="robot" ctrlrange="-2.44 0" kp="80"/>
     <position name="r_wrist_prosup" joint="r_wrist_prosup" class="robot" ctrlrange="-1.57 1.57" kp="20" forcerange="-8 8"/>
-    <position name="r_wrist_pitch" joint="r_wrist_pitch" class="robot" ctrlrange="-1.4 1.4" kp="20" forcerange="-8 8"/>
+    <position name="r_wrist_pitch" joint="r_wrist_pitch" class="robot" ctrlrange="-1.66 1.66" kp="20" forcerange="-8 8"/>
     <position name="r_wrist_yaw" joint="r_wrist_yaw" class="robot" ctrlrange="-0.79 0.79" kp="20" forcerange="-8 8"/>
-    <position name="r_hand" joint="r_finger_a" class="robot" ctrlrange="0 0.06" kp="300" forcerange="-12 12"/>
+    <position name="r_hand" joint="r_finger_a" class="robot" ctrlrange="-0.04 0.06" kp="300" forcerange="-12 12"/>
   </actuator>
 
   <sensor>
