@@ -13,6 +13,8 @@ packages=(
   libopencv-dev libopencv-contrib-dev libeigen3-dev libtinyxml2-dev
   # configuration, CLI, logging, persistence
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libsqlite3-dev
+  # middleware: Fast DDS (ROS 2's default DDS), its CDR library and tools (`fastdds shm clean`)
+  libfastrtps-dev libfastcdr-dev fastdds-tools
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # speech, plots

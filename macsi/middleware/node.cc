@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "macsi/common/error.h"
+#include "macsi/common/file_io.h"
 #include "macsi/memory/episodic_memory.h"
 #include "macsi/middleware/memory_service.h"
 
@@ -144,6 +145,7 @@ int MemoryNodeMain(NodeContext& ctx) {
   r.Read("database", &database);
   r.Finish();
   const std::filesystem::path db = ctx.Resolve(database);
+  EnsureDirectory(db.parent_path());
   memory::EpisodicMemory memory(db);
   const memory::Snapshot s = memory.snapshot();
   spdlog::info("memory: {} ({} entities, step {})", db.string(), s.entities.size(), s.step);

@@ -75,7 +75,8 @@ const char* PeerEventName(PeerEvent::Kind k);
 /// keep last 10, volatile), so ROS 2 nodes can talk to ours.
 struct TopicQos {
   bool reliable = true;
-  /// Keep the last `depth` samples; 0 keeps all (the writer blocks when the reader lags).
+  /// Keep the last `depth` samples; 0 keeps all, up to 64 unacknowledged samples (Fast DDS 2.9
+  /// then fails the write instead of blocking: Publish() returns false).
   int depth = 10;
   bool transient_local = false;
   /// Incoming messages larger than this are rejected with a log line, bytes.
@@ -85,7 +86,7 @@ struct TopicQos {
 
   /// ROS 2's sensor-data profile: best effort, keep last 5.
   static TopicQos SensorData() { return {.reliable = false, .depth = 5}; }
-  /// Reliable, keep all: nothing is lost, a slow reader slows the writer.
+  /// Reliable, keep all: nothing is overwritten; Publish() fails when 64 samples are unacknowledged.
   static TopicQos KeepAll() { return {.depth = 0}; }
 };
 

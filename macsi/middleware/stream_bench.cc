@@ -62,7 +62,7 @@ bool FrameMatchesIndex(const RgbdFrame& f, int64_t index) {
 namespace {
 TopicQos StreamQos(bool keep_all) {
   TopicQos q = keep_all ? TopicQos::KeepAll() : TopicQos{};
-  if (!keep_all) q.depth = 16;
+  if (!keep_all) q.depth = 32;  // a second of frames at 30 Hz: a stalled receiver catches up
   q.max_blocking_s = 5;
   return q;
 }

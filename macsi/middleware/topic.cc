@@ -38,9 +38,9 @@ void Apply(const TopicQos& t, Q* q) {
     q->history().depth = t.depth;
   } else {
     q->history().kind = dds::KEEP_ALL_HISTORY_QOS;
-    q->resource_limits().max_samples = 32;  // a slow reader blocks the writer after 32 samples
+    q->resource_limits().max_samples = 64;  // Fast DDS 2.9 fails writes beyond, it does not block
     q->resource_limits().max_instances = 1;
-    q->resource_limits().max_samples_per_instance = 32;
+    q->resource_limits().max_samples_per_instance = 64;
   }
   q->endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   q->data_sharing().off();  // our types are unbounded (ROS 2 Image is)
@@ -95,7 +95,10 @@ class WriterImpl : public dds::DataWriterListener {
     matched_.Set(s.current_count);
   }
   bool Write(const OutgoingSample& s) {
-    return writer_->write(const_cast<OutgoingSample*>(&s)) ;
+    if (writer_->write(const_cast<OutgoingSample*>(&s))) return true;
+    if (failures_++ % 100 == 0)
+      spdlog::warn("middleware: a {}-byte write on {} failed ({} so far)", s.size, topic_name_, failures_);
+    return false;
   }
   bool WaitAcks(double timeout_s) {
     return writer_->wait_for_acknowledgments(Duration(timeout_s)) == ReturnCode_t::RETCODE_OK;
@@ -107,6 +110,7 @@ class WriterImpl : public dds::DataWriterListener {
   std::string topic_name_;
   dds::Topic* topic_ = nullptr;
   dds::DataWriter* writer_ = nullptr;
+  int64_t failures_ = 0;
 };
 
 class ReaderImpl : public dds::DataReaderListener {

@@ -63,10 +63,11 @@ int main(int argc, char** argv) {
       const mw::StreamReceiveResult r =
           mw::ReceiveFrames(p, frames, std::stod(Arg(argc, argv, "--idle", "20")), Flag(argc, argv, "--keep-all"),
                             std::stoul(Arg(argc, argv, "--max-bytes", "67108864")));
-      std::printf("received %lld in_order %lld corrupt %lld dropped %lld rejected %lld p50_ms %.3f\n",
+      const double rate = r.received > 1 ? (r.received - 1) / (r.last_s - r.first_s) : 0;
+      std::printf("received %lld in_order %lld corrupt %lld dropped %lld rejected %lld p50_ms %.3f p99_ms %.3f hz %.1f\n",
                   static_cast<long long>(r.received), static_cast<long long>(r.in_order),
                   static_cast<long long>(r.corrupt), static_cast<long long>(r.dropped),
-                  static_cast<long long>(r.rejected), r.Percentile(0.5));
+                  static_cast<long long>(r.rejected), r.Percentile(0.5), r.Percentile(0.99), rate);
       return r.received == frames && r.corrupt == 0 ? 0 : 1;
     }
     if (mode == "idle") {
