@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstring>
-#include <map>
 
 #include <opencv2/imgproc.hpp>
 
@@ -22,9 +21,16 @@ uint64_t Fnv1a(std::string_view bytes) {
   return h;
 }
 
-// Sparse counts from (word, weight) contributions.
-SparseCounts ToSparse(const std::map<uint32_t, float>& acc) {
-  return SparseCounts(acc.begin(), acc.end());
+// Sparse counts from (word, weight) contributions: sorted by word, repeats summed.
+SparseCounts ToSparse(SparseCounts contributions) {
+  std::sort(contributions.begin(), contributions.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  SparseCounts out;
+  for (const auto& [word, w] : contributions) {
+    if (!out.empty() && out.back().first == word) out.back().second += w;
+    else out.push_back({word, w});
+  }
+  return out;
 }
 
 // The mid-feature occurrences come in runs that share kind and members (one geometric instance,
@@ -107,7 +113,8 @@ AppearanceModel::Query AppearanceModel::PrepareQuery(const LowLevelFeatures& f) 
   Query q;
   q.mids = ComputeMidFeatures(f, QueryWords(f), config_.mid);
   q.mid_words.assign(q.mids.size(), -1);
-  std::map<uint32_t, float> acc;
+  SparseCounts acc;
+  acc.reserve(q.mids.size());
   ForEachInstance(q.mids, [&](size_t b, size_t e) {
     int known = 0;
     for (size_t i = b; i < e; ++i) {
@@ -124,9 +131,9 @@ AppearanceModel::Query AppearanceModel::PrepareQuery(const LowLevelFeatures& f) 
     }
     const float share = config_.recognition.split_soft_votes ? 1.f / known : 1.f;
     for (size_t i = b; i < e; ++i)
-      if (q.mid_words[i] >= 0) acc[static_cast<uint32_t>(q.mid_words[i])] += share * q.mids[i].weight;
+      if (q.mid_words[i] >= 0) acc.push_back({static_cast<uint32_t>(q.mid_words[i]), share * q.mids[i].weight});
   });
-  q.index.counts = ToSparse(acc);
+  q.index.counts = ToSparse(std::move(acc));
   return q;
 }
 
@@ -154,14 +161,15 @@ Recognition AppearanceModel::RecognizeFiltered(const LowLevelFeatures& f,
   const int max_results = config_.recognition.max_results;
   // more candidates than returned views, so that the entity ranking sees several per entity
   const std::vector<ViewScore> scores = index_.Query(q.index, std::max(50, max_results), filter);
-  std::map<uint32_t, size_t> entity_slot;
+  std::vector<bool> entity_listed(entities_.size(), false);
   for (const ViewScore& s : scores) {
     const ViewRecord& v = views_[s.view];
     const EntityRecord& e = entities_[v.entity];
     if (static_cast<int>(r.views.size()) < max_results)
       r.views.push_back({s.view, v.entity, e.label, s.score, EntityViews(v.entity)});
-    if (!entity_slot.count(v.entity)) {
-      entity_slot[v.entity] = r.entities.size();
+    // views come best first: an entity's first view is its best one
+    if (!entity_listed[v.entity]) {
+      entity_listed[v.entity] = true;
       r.entities.push_back({v.entity, e.label, s.score, EntityViews(v.entity)});
     }
   }
@@ -179,6 +187,13 @@ LearnOutcome AppearanceModel::Learn(const LowLevelFeatures& f, std::string_view 
   if (f.descriptors.rows > 0 && f.descriptors.cols != keypoint_words_.dim())
     Fail("appearance learning: descriptors of length ", f.descriptors.cols, " but the model uses ",
          KeypointTypeName(config_.keypoints.type), " (", keypoint_words_.dim(), ")");
+  {
+    // features too sparse to make any mid-feature: leave the model untouched
+    FeatureWords any;
+    any.keypoint.assign(f.keypoints.size(), {0});
+    any.superpixel.assign(f.superpixels.size(), {0});
+    if (ComputeMidFeatures(f, any, config_.mid).empty()) return out;
+  }
 
   // which view to update, decided with the words known before learning
   const double threshold = config_.recognition.new_view_likelihood;
@@ -214,7 +229,7 @@ LearnOutcome AppearanceModel::Learn(const LowLevelFeatures& f, std::string_view 
     words.superpixel[s] = {colour_words_.Learn(&f.superpixels[s].lab[0], &created)};
     out.new_colour_words += created;
   }
-  std::map<uint32_t, float> acc;
+  SparseCounts acc;
   for (const MidFeature& m : ComputeMidFeatures(f, words, config_.mid)) {
     const auto [id, inserted] = mid_ids_.Insert(m.key);
     if (inserted) {
@@ -222,20 +237,24 @@ LearnOutcome AppearanceModel::Learn(const LowLevelFeatures& f, std::string_view 
       index_.SetWordChannel(id, Channel(m.kind));
       ++out.new_mid_words;
     }
-    acc[id] += m.weight;
+    acc.push_back({id, m.weight});
   }
-  if (acc.empty()) return out;  // nothing to describe a view with
+  MACSI_CHECK(!acc.empty());
 
   if (entity < 0) {
     entity = static_cast<int64_t>(entities_.size());
     EntityRecord rec;
-    rec.label = label.empty() ? "entity_" + std::to_string(entity) : std::string(label);
+    rec.label = label;
+    if (label.empty()) {
+      rec.label = "entity_" + std::to_string(entity);
+      while (FindEntity(rec.label) >= 0) rec.label += "'";  // a caregiver's label took the name
+    }
     rec.alive = true;
     entities_.push_back(std::move(rec));
     out.new_entity = true;
   }
   const uint32_t e = static_cast<uint32_t>(entity);
-  const SparseCounts counts = ToSparse(acc);
+  const SparseCounts counts = ToSparse(std::move(acc));
   uint32_t view;
   if (target_view >= 0) {
     view = static_cast<uint32_t>(target_view);

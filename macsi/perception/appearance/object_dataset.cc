@@ -5,6 +5,8 @@
 #include <map>
 #include <regex>
 
+#include <time.h>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -30,6 +32,13 @@ std::vector<fs::path> ImagesIn(const fs::path& dir) {
     if (e.is_regular_file() && IsImage(e.path())) out.push_back(e.path());
   std::sort(out.begin(), out.end());
   return out;
+}
+
+// CPU time of the calling thread, milliseconds (wall time suffers when other processes share the cores).
+double ThreadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
 double Median(std::vector<double> v) {
@@ -153,7 +162,7 @@ BenchResult RunObjectBench(const ObjectDataset& ds, const AppearanceConfig& conf
   };
   AppearanceModel model(config);
   BenchResult r;
-  std::vector<double> learn_ms, recog_ms, right, wrong, holdout;
+  std::vector<double> learn_ms, recog_ms, recog_cpu_ms, right, wrong, holdout;
   int rejected = 0;
 
   // learning, one object at a time in dataset order
@@ -178,7 +187,9 @@ BenchResult RunObjectBench(const ObjectDataset& ds, const AppearanceConfig& conf
     cv::Mat bgr, mask;
     ReadDatasetImage(img, ds.layout, &bgr, &mask);
     const auto t0 = Clock::now();
+    const double c0 = ThreadCpuMs();
     const Recognition rec = model.Recognize(AppearanceInput{bgr, mask, {}});
+    recog_cpu_ms.push_back(ThreadCpuMs() - c0);
     recog_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     const std::string answer = rec.BestLabel();
     if (options.details) {
@@ -233,6 +244,7 @@ BenchResult RunObjectBench(const ObjectDataset& ds, const AppearanceConfig& conf
   r.likelihood_holdout = Quantiles(holdout);
   r.holdout_rejection = r.holdout_images ? double(rejected) / r.holdout_images : 0;
   r.ms_per_recognition = Median(recog_ms);
+  r.cpu_ms_per_recognition = Median(recog_cpu_ms);
   r.ms_per_learn = Median(learn_ms);
   for (const auto& [deg, ct] : by_angle)
     r.accuracy_by_angle.push_back({deg, ct.second, double(ct.first) / ct.second});
@@ -258,6 +270,7 @@ nlohmann::json BenchResultToJson(const BenchResult& r) {
   j["per_object_f1"] = per;
   j["unknown_rate"] = r.unknown_rate;
   j["ms_per_recognition"] = r.ms_per_recognition;
+  j["cpu_ms_per_recognition"] = r.cpu_ms_per_recognition;
   j["ms_per_learn"] = r.ms_per_learn;
   j["train_images"] = r.train_images;
   j["test_images"] = r.test_images;

@@ -68,6 +68,7 @@ struct BenchResult {
   std::vector<std::pair<std::string, double>> per_object_f1;
   double unknown_rate = 0;
   double ms_per_recognition = 0;  ///< median wall time of one Recognize (features to vote), ms
+  double cpu_ms_per_recognition = 0;  ///< median CPU time of the same, ms (robust to a busy machine)
   double ms_per_learn = 0;        ///< median wall time of one Learn, ms
   int train_images = 0;
   int test_images = 0;

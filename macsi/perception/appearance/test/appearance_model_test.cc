@@ -112,6 +112,19 @@ TEST(AppearanceModelTest, SameViewReinforcesOtherViewCreates) {
   EXPECT_GT(s.memory_bytes, 0u);
 }
 
+TEST(AppearanceModelTest, FeaturelessInputLeavesTheModelUntouched) {
+  AppearanceModel m = Trained(1);
+  const std::string before = m.Serialize();
+  const cv::Mat flat(64, 64, CV_8UC3, cv::Scalar(90, 90, 90));
+  const LearnOutcome o = m.Learn({flat, cv::Mat(64, 64, CV_8UC1, cv::Scalar(0)), {}}, "nothing");
+  EXPECT_FALSE(o.learned);
+  LowLevelFeatures one = ExtractLowLevelFeatures(In(MakeSyntheticObject(3)), m.config());
+  one = SelectFeatures(one, std::vector<bool>(one.keypoints.size(), false), std::vector<bool>(one.superpixels.size(), false));
+  EXPECT_FALSE(m.Learn(one, "nothing").learned);
+  EXPECT_EQ(m.Serialize(), before);
+  EXPECT_EQ(m.ViewsOfLabel("nothing"), 0);
+}
+
 TEST(AppearanceModelTest, UnlabelledLearningJoinsOrCreatesEntities) {
   AppearanceModel m;
   const SyntheticObject o = MakeSyntheticObject(21);
