@@ -71,7 +71,7 @@ struct PushResult {
 
 /// One executed step, for the log.
 struct StepRecord {
-  std::string name;     ///< chain/step, e.g. "take/reach"
+  std::string name;     ///< chain[index]/step, e.g. "pick[2]/reach"
   double start_s = 0;   ///< since the action's start
   double end_s = 0;
   std::string status;   ///< "done", "failed: ...", or the reflex name

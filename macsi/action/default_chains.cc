@@ -36,24 +36,32 @@ chains:
 
   # ---------------- building blocks ----------------
   - name: pick
-    doc: open, reach above the grasp point, descend, close (take without speech)
+    doc: >-
+      open, reach above the grasp point, descend (stopping early where the fingers touch
+      something, e.g. a wide base), close (take without speech)
     params:
-      approach_height: 0.10  # m of the approach above the grasp point
-      grasp_depth: 0.02      # m of the grasp point below the target (a visible-surface centroid)
+      approach_height: 0.10  # m of the approach above the grasp point, at least
+      object_top: 1.5 * target.z  # m, the object's top (perception may give it; this guess
+                                  # from the visible-surface centroid errs on the high side)
+      top_clearance: 0.05    # m between the object's top and the grasp point when approaching
+      grasp_fraction: 0.6    # grasp height / target height (the target: a visible-surface centroid)
       grasp_min_z: 0.055     # m: the pads' lower edges stay about 1 cm above the table
       yaw: 0                 # rad, direction of the pads' closing axis from the robot's y
     let:
-      - grasp_point: "vec(target.x, target.y, max(target.z - grasp_depth, grasp_min_z))"
+      - grasp_point: "vec(target.x, target.y, max(grasp_fraction * target.z, grasp_min_z))"
     steps:
       - {do: open, aperture: 1, duration: 0.3}
-      - {do: reach, at: "grasp_point + vec(0, 0, approach_height)", yaw: yaw}
-      - {do: reach, at: grasp_point, yaw: yaw, speed: 0.2}
+      - {do: reach, at: "vec(grasp_point.x, grasp_point.y, max(grasp_point.z + approach_height, object_top + top_clearance))", yaw: yaw, best_effort: "yes"}
+      - {do: reach, at: grasp_point, yaw: yaw, speed: 0.2, until: contact}
       - {do: grasp, type: pinch}
   - name: lift_hand
-    doc: raise the hand, keeping its orientation
+    doc: >-
+      raise the hand: first straight up with its orientation held (off the table), then as far
+      as the arm goes up to `height`, turning about the closing axis if the arm needs it
     params: {height: 0.15}
     steps:
-      - {do: reach, at: "hand + vec(0, 0, height)", orientation: keep, constraint: closing_axis, speed: 0.25, best_effort: "yes"}
+      - {do: reach, at: "hand + vec(0, 0, 0.03)", orientation: keep, speed: 0.15}
+      - {do: reach, at: "hand + vec(0, 0, height - 0.03)", orientation: keep, constraint: closing_axis, speed: 0.25, best_effort: "yes"}
   - name: withdraw
     doc: raise the hand, then go back to the rest posture
     params: {clearance: 0.10}

@@ -226,8 +226,10 @@ ActionExecutor::StepStatus ActionExecutor::RunChain(Run& run, const std::string&
   scope["hand"] = Value::Vector(HandPosition(body_.Sense(), run.arm));
   for (const auto& [k, e] : c.let) scope[k] = e.Evaluate(scope);
   StepStatus result = StepStatus::kDone;
-  for (const StepSpec& step : c.steps) {
-    const StepStatus s = step.chain.empty() ? RunStep(run, step, name) : RunChain(run, step.chain, &step);
+  for (size_t i = 0; i < c.steps.size(); ++i) {
+    const StepSpec& step = c.steps[i];
+    const StepStatus s = step.chain.empty() ? RunStep(run, step, name + "[" + std::to_string(i) + "]")
+                                            : RunChain(run, step.chain, &step);
     if (s == StepStatus::kReflex) {
       result = s;
       break;
@@ -296,15 +298,17 @@ ActionExecutor::StepStatus ActionExecutor::RunStep(Run& run, const StepSpec& ste
       run.now = body_.Sense();
       const double t = body_.time();
       const HandState& h = run.now.hand(run.arm);
-      // contact: the environment resisting the hand's motion (along the planned direction of a
-      // Cartesian motion, else along the measured velocity); a push expects its object's
-      // resistance, so there only the table (upwards) or a much larger force is harmful
+      // contact: the environment resisting the hand's motion (the external force against the
+      // planned direction of a Cartesian motion, else against the measured velocity; a carried
+      // object's weight resists a lift a little); a push expects its object's resistance, so
+      // there only the table (upwards) or a much larger force is harmful; any step stops on a
+      // large change of the external force
       const Vec3 dF = h.wrist_force - run.force_baseline;
       const double change = dF.norm();
       out.max_wrist_force_n = std::max(out.max_wrist_force_n, h.wrist_force.norm());
       Vec3 u = motion_dir;
       if (u.isZero() && h.linear_velocity.norm() > 0.02) u = h.linear_velocity.normalized();
-      const double resistance = -dF.dot(u);
+      const double resistance = -h.wrist_force.dot(u);
       if (until_contact && resistance > config_.until_contact_force_n) {
         body_.Stop(run.arm);
         return StepStatus::kDone;
@@ -350,7 +354,8 @@ ActionExecutor::StepStatus ActionExecutor::RunStep(Run& run, const StepSpec& ste
     StepStatus s = loop(planned_s + config_.step_timeout_margin_s, contact_guard, until_contact,
                         [&] { return !body_.IsMoving(run.arm); });
     if (s != StepStatus::kDone) return s;
-    return loop(config_.settle_s, contact_guard, false, nullptr);
+    // after a stop on contact the contact persists: settle without the contact guard
+    return loop(config_.settle_s, contact_guard && !until_contact, false, nullptr);
   };
 
   const std::string& kind = step.kind;

@@ -5,11 +5,11 @@
 ///
 /// Reflexes (thresholds in ExecutorConfig):
 ///   contact       the environment resists the acting hand's motion with more than
-///                 contact_force_n (the change of the external wrist force since the step began,
-///                 along the hand's direction of motion: hitting the table, an unexpected
-///                 obstacle); during a push stroke, where the object's resistance is expected,
-///                 push_contact_force_n or contact_force_n upwards (the table); any change above
-///                 push_contact_force_n in any step. The
+///                 contact_force_n (the external wrist force against the hand's direction of
+///                 motion: hitting the table, an unexpected obstacle); during a push stroke,
+///                 where the object's resistance is expected, push_contact_force_n, or a change
+///                 of contact_force_n upwards (the table); in any step a change of the external
+///                 force above push_contact_force_n since the step began. The
 ///                 reflex_contact chain stops the arm, backs off upwards and rests;
 ///   object_lost   while carrying, a pad lost touch or the fingers closed (for lost_confirm_s):
 ///                 reflex_object_lost opens the hand and rests;
