@@ -21,6 +21,6 @@ endif()
 macsi_cc_test(
   NAME perception_motion_test
   SRCS test/plane_fit_test.cc test/static_segmenter_test.cc test/feature_tracker_test.cc
-       test/motion_pipeline_test.cc
+       test/motion_pipeline_test.cc test/scene_entities_test.cc test/frame_sources_test.cc
   DEPS macsi::perception_motion macsi_perception_motion_testing
 )

@@ -14,42 +14,32 @@ cv::Mat FillDepthHoles(const cv::Mat& depth, int max_radius_px) {
   MACSI_CHECK(depth.type() == CV_32F);
   cv::Mat out = depth.clone();
   if (max_radius_px <= 0) return out;
-  cv::Mat invalid = depth <= 0;
+  const cv::Mat invalid = depth <= 0;
   if (cv::countNonZero(invalid) == 0) return out;
-
-  // only holes whose every pixel lies within max_radius_px of a measurement are filled
-  cv::Mat dist;
-  cv::distanceTransform(invalid, dist, cv::DIST_L2, 3);
-  cv::Mat labels;
-  const int n = cv::connectedComponents(invalid, labels, 8, CV_32S);
-  std::vector<float> max_dist(n, 0.f);
-  for (int v = 0; v < depth.rows; ++v) {
-    const int* l = labels.ptr<int>(v);
-    const float* d = dist.ptr<float>(v);
-    for (int u = 0; u < depth.cols; ++u)
-      if (l[u] > 0) max_dist[l[u]] = std::max(max_dist[l[u]], d[u]);
-  }
-
-  // grow the measurements into the small holes, one ring per pass
-  for (int pass = 0; pass < max_radius_px + 1; ++pass) {
-    cv::Mat valid;
+  // holes that survive an opening by a (2r+1) square are large: left alone
+  const cv::Mat square = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * max_radius_px + 1, 2 * max_radius_px + 1));
+  cv::Mat large;
+  cv::morphologyEx(invalid, large, cv::MORPH_OPEN, square);
+  const cv::Mat small = invalid & ~large;
+  // small holes are filled from their rim inwards, one ring per pass, each pixel with the mean
+  // of its measured (or already filled) 3x3 neighbours
+  cv::Mat todo = small.clone();
+  for (int pass = 0; pass <= max_radius_px && cv::countNonZero(todo) > 0; ++pass) {
+    cv::Mat valid, sum, count;
     cv::Mat(out > 0).convertTo(valid, CV_32F, 1.0 / 255.0);
-    cv::Mat sum, cnt;
     cv::boxFilter(out, sum, CV_32F, cv::Size(3, 3), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
-    cv::boxFilter(valid, cnt, CV_32F, cv::Size(3, 3), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
-    int filled = 0;
+    cv::boxFilter(valid, count, CV_32F, cv::Size(3, 3), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
     for (int v = 0; v < out.rows; ++v) {
       float* o = out.ptr<float>(v);
-      const float* s = sum.ptr<float>(v);
-      const float* c = cnt.ptr<float>(v);
-      const int* l = labels.ptr<int>(v);
-      for (int u = 0; u < out.cols; ++u) {
-        if (o[u] > 0 || l[u] == 0 || max_dist[l[u]] > max_radius_px || c[u] < 0.5f) continue;
-        o[u] = s[u] / c[u];
-        ++filled;
-      }
+      const float* su = sum.ptr<float>(v);
+      const float* c = count.ptr<float>(v);
+      uint8_t* t = todo.ptr<uint8_t>(v);
+      for (int u = 0; u < out.cols; ++u)
+        if (t[u] && c[u] > 0.5f) {
+          o[u] = su[u] / c[u];
+          t[u] = 0;
+        }
     }
-    if (filled == 0) break;
   }
   return out;
 }
@@ -74,28 +64,25 @@ cv::Mat PointMap(const cv::Mat& depth, const CameraIntrinsics& k) {
 cv::Mat DepthDiscontinuities(const cv::Mat& depth, double abs_m, double rel, int span_px) {
   MACSI_CHECK(depth.type() == CV_32F);
   const int s = std::max(1, span_px);
-  cv::Mat edges = cv::Mat::zeros(depth.size(), CV_8U);
-  const float a = static_cast<float>(abs_m), r = static_cast<float>(rel);
-  auto jump = [&](float z1, float z2) {
-    if (!(z1 > 0) || !(z2 > 0)) return false;
-    return std::abs(z1 - z2) > a + r * std::min(z1, z2);
-  };
   const int w = depth.cols, h = depth.rows;
-  for (int v = 0; v < h; ++v) {
-    const float* z = depth.ptr<float>(v);
-    uint8_t* e = edges.ptr<uint8_t>(v);
-    for (int u = 0; u < w; ++u) {
-      // a measured pixel next to a missing one
-      if (z[u] > 0 && ((u + 1 < w && !(z[u + 1] > 0)) || (u > 0 && !(z[u - 1] > 0)) ||
-                       (v + 1 < h && !(depth.at<float>(v + 1, u) > 0)) ||
-                       (v > 0 && !(depth.at<float>(v - 1, u) > 0))))
-        e[u] = 255;
-      if (u + s < w && jump(z[u], z[u + s]))
-        for (int k = 0; k <= s; ++k) e[u + k] = 255;
-      if (v + s < h && jump(z[u], depth.at<float>(v + s, u)))
-        for (int k = 0; k <= s; ++k) edges.at<uint8_t>(v + k, u) = 255;
-    }
-  }
+  cv::Mat edges = cv::Mat::zeros(depth.size(), CV_8U);
+  const cv::Mat valid = depth > 0;
+  // a measured pixel next to a missing one
+  cv::Mat missing_near;
+  cv::dilate(~valid, missing_near, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)));
+  edges = valid & missing_near;
+  // jumps between pixels s apart, horizontally then vertically: both ends and the pixels between
+  auto jumps = [&](cv::Rect ra, cv::Rect rb, cv::Point step) {
+    const cv::Mat a = depth(ra), b = depth(rb);
+    cv::Mat diff, lo, thr;
+    cv::absdiff(a, b, diff);
+    cv::min(a, b, lo);
+    lo.convertTo(thr, CV_32F, rel, abs_m);
+    const cv::Mat jump = (diff > thr) & valid(ra) & valid(rb);
+    for (int k = 0; k <= s; ++k) edges(ra + step * k) |= jump;
+  };
+  if (w > s) jumps(cv::Rect(0, 0, w - s, h), cv::Rect(s, 0, w - s, h), cv::Point(1, 0));
+  if (h > s) jumps(cv::Rect(0, 0, w, h - s), cv::Rect(0, s, w, h - s), cv::Point(0, 1));
   return edges;
 }
 

@@ -8,8 +8,8 @@
 
 namespace macsi::perception {
 
-/// Fills holes no wider than about 2 * max_radius_px with the mean of the valid depths around
-/// them (Kinect-like dropouts), leaving larger holes invalid. Returns a new image.
+/// Fills holes no wider than about 2 * max_radius_px + 1 (Kinect-like dropouts) with the mean
+/// of the measurements within max_radius_px, leaving larger holes invalid. Returns a new image.
 cv::Mat FillDepthHoles(const cv::Mat& depth, int max_radius_px);
 
 /// Per-pixel 3-D points in the camera optical frame (CV_32FC3, metres); invalid depth -> (0,0,0).

@@ -407,7 +407,24 @@ void EntityTracker::UpdateFromStatic(const TrackingContext& ctx, std::vector<Fea
     for (FeatureTrack& t : ts)
       if (t.owner == 0 && s.mask.at<uint8_t>(Pixel(t.position, size))) t.owner = id;
   }
-  (void)covered;
+
+  // still entities the segmenter looked at but did not find: hidden behind something nearer,
+  // or gone (then they fade out of memory)
+  for (auto& [id, e] : entities_) {
+    if (matched.count(id) || e.moving || e.mask.empty() || !e.seen_static) continue;
+    const cv::Rect r = e.box & cv::Rect(0, 0, size.width, size.height);
+    if (r.area() == 0) continue;
+    const cv::Mat m = e.mask(r - e.box.tl());
+    const int area = std::max(1, cv::countNonZero(m));
+    if (cv::countNonZero(covered(r) & m) < 0.5 * area) continue;
+    int nearer = 0;
+    if (!ctx.depth.empty() && e.surface_depth_m > 0) {
+      const cv::Mat in_front = (ctx.depth(r) < (e.surface_depth_m - 0.03f)) & (ctx.depth(r) > 0);
+      nearer = cv::countNonZero(in_front & m);
+    }
+    if (nearer >= 0.3 * area) continue;  // occluded: remembered as it was
+    e.unseen = std::max(e.unseen, 1);
+  }
 }
 
 std::vector<int> EntityTracker::EntitiesNeedingFeatures(int min_features) const {

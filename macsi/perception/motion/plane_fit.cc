@@ -44,18 +44,21 @@ namespace {
 struct Samples {
   std::vector<Vec3> points;
   std::vector<double> threshold;  // inlier band per point, metres
+  cv::Mat index;                  // CV_32S grid of sample indices (-1 = none), one cell per step
 };
 
 Samples SamplePoints(const cv::Mat& depth, const CameraIntrinsics& k, const PlaneFitConfig& cfg,
                      const cv::Mat& mask) {
   Samples s;
   const int step = std::max(1, cfg.sample_step_px);
+  s.index = cv::Mat((depth.rows + step - 1) / step, (depth.cols + step - 1) / step, CV_32S, cv::Scalar(-1));
   for (int v = step / 2; v < depth.rows; v += step) {
     const float* row = depth.ptr<float>(v);
     const uint8_t* mrow = mask.empty() ? nullptr : mask.ptr<uint8_t>(v);
     for (int u = step / 2; u < depth.cols; u += step) {
       const float z = row[u];
       if (!(z > 0) || z > cfg.max_depth_m || (mrow && !mrow[u])) continue;
+      s.index.at<int>(v / step, u / step) = static_cast<int>(s.points.size());
       s.points.push_back(k.BackProject(u, v, z));
       s.threshold.push_back(cfg.threshold_m + cfg.threshold_per_m2 * double(z) * z);
     }
@@ -97,8 +100,32 @@ std::optional<PlaneFit> FitPlane(const cv::Mat& depth, const CameraIntrinsics& i
   Plane best;
   double best_cost = std::numeric_limits<double>::infinity();
   bool found = false;
+  std::vector<int> grid_u(n), grid_v(n);
+  for (int gv = 0; gv < s.index.rows; ++gv)
+    for (int gu = 0; gu < s.index.cols; ++gu)
+      if (int i = s.index.at<int>(gv, gu); i >= 0) {
+        grid_u[i] = gu;
+        grid_v[i] = gv;
+      }
+  // every other hypothesis takes its three points near each other in the image: neighbours are
+  // far more often on the same surface than random pixels
+  auto near = [&](int a) {
+    const int cells = 8;
+    const Vec3& pa = s.points[a];
+    for (int tries = 0; tries < 12; ++tries) {
+      const int du = rng.UniformInt(2 * cells + 1) - cells, dv = rng.UniformInt(2 * cells + 1) - cells;
+      if (std::abs(du) < 2 && std::abs(dv) < 2) continue;
+      const int gu = grid_u[a] + du, gv = grid_v[a] + dv;
+      if (gu < 0 || gv < 0 || gu >= s.index.cols || gv >= s.index.rows) continue;
+      const int b = s.index.at<int>(gv, gu);
+      if (b >= 0 && (s.points[b] - pa).norm() > 1e-3) return b;
+    }
+    return rng.UniformInt(n);
+  };
   for (int it = 0; it < config.ransac_iterations; ++it) {
-    const int a = rng.UniformInt(n), b = rng.UniformInt(n), c = rng.UniformInt(n);
+    const int a = rng.UniformInt(n);
+    const bool local = it % 2 == 0;
+    const int b = local ? near(a) : rng.UniformInt(n), c = local ? near(a) : rng.UniformInt(n);
     if (a == b || b == c || a == c) continue;
     Vec3 normal = (s.points[b] - s.points[a]).cross(s.points[c] - s.points[a]);
     const double len = normal.norm();

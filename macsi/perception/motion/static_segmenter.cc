@@ -115,7 +115,7 @@ void GrowIntoHoles(cv::Mat* labels, const cv::Mat& depth, const cv::Mat& bgr, co
   const int w = labels->cols, h = labels->rows;
 
   // only hole pixels enclosed by segments are candidates: looking left, right, up and down, at
-  // least three directions meet a segment within max_px (a hole open onto the far background or
+  // least three directions meet a segment within 2 * max_px (a hole open onto the far background or
   // the image border is left alone)
   const cv::Mat missing = depth <= 0;
   cv::Mat votes_enclosed = cv::Mat::zeros(h, w, CV_8U);
@@ -130,7 +130,7 @@ void GrowIntoHoles(cv::Mat* labels, const cv::Mat& depth, const cv::Mat& bgr, co
           continue;
         }
         ++dist;
-        if (last_label > 0 && dist <= max_px) votes_enclosed.at<uint8_t>(p)++;
+        if (last_label > 0 && dist <= 2 * max_px) votes_enclosed.at<uint8_t>(p)++;
       }
     }
   };

@@ -187,36 +187,47 @@ SyntheticFrame RenderSynthetic(const SyntheticScene& scene, const SyntheticNoise
   }
 
   if (rng) {
-    if (noise.colour_sigma > 0)
-      for (int v = 0; v < k.height; ++v)
+    // OpenCV's generator seeded from ours: vectorised, and deterministic for a seed
+    cv::RNG cv_rng(rng->NextU64());
+    if (noise.colour_sigma > 0) {
+      cv::Mat n(k.height, k.width, CV_32F);
+      cv_rng.fill(n, cv::RNG::NORMAL, 0, noise.colour_sigma);
+      cv::Mat n3;
+      cv::merge(std::vector<cv::Mat>{n, n, n}, n3);
+      colour += n3;
+    }
+    const cv::Mat valid = depth > 0;
+    cv::Mat z2 = depth.mul(depth);
+    if (noise.depth_sigma_per_m2 > 0) {
+      cv::Mat n(k.height, k.width, CV_32F);
+      cv_rng.fill(n, cv::RNG::NORMAL, 0, noise.depth_sigma_per_m2);
+      depth += n.mul(z2);
+    }
+    if (noise.depth_step_per_m2 > 0) {
+      for (int v = 0; v < k.height; ++v) {
+        float* z = depth.ptr<float>(v);
+        const float* q = z2.ptr<float>(v);
         for (int u = 0; u < k.width; ++u) {
-          cv::Vec3f& c = colour.at<cv::Vec3f>(v, u);
-          const float n = static_cast<float>(rng->Normal(0, noise.colour_sigma));
-          c += cv::Vec3f(n, n, n);
-        }
-    cv::Mat clean = depth.clone();
-    for (int v = 0; v < k.height; ++v)
-      for (int u = 0; u < k.width; ++u) {
-        float& z = depth.at<float>(v, u);
-        if (!(z > 0)) continue;
-        const double z2 = double(z) * z;
-        double zn = z + (noise.depth_sigma_per_m2 > 0 ? rng->Normal(0, noise.depth_sigma_per_m2 * z2) : 0);
-        if (noise.depth_step_per_m2 > 0) {
-          const double step = noise.depth_step_per_m2 * z2;
-          zn = std::round(zn / step) * step;
-        }
-        z = static_cast<float>(zn);
-        if (noise.edge_dropout > 0) {
-          bool edge = false;
-          for (int dv = -1; dv <= 1 && !edge; ++dv)
-            for (int du = -1; du <= 1 && !edge; ++du) {
-              const int uu = u + du, vv = v + dv;
-              if (uu < 0 || vv < 0 || uu >= k.width || vv >= k.height) continue;
-              edge = std::abs(clean.at<float>(vv, uu) - clean.at<float>(v, u)) > 0.02f;
-            }
-          if (edge && rng->Bernoulli(noise.edge_dropout)) z = 0;
+          const float step = static_cast<float>(noise.depth_step_per_m2) * q[u];
+          if (step > 0) z[u] = std::round(z[u] / step) * step;
         }
       }
+    }
+    depth.setTo(0, ~valid);
+    if (noise.edge_dropout > 0) {
+      // pixels next to a depth jump of more than 2 cm drop out with this probability
+      cv::Mat dx, dy;
+      cv::Mat clean_depth = depth.clone();
+      cv::Mat edge = cv::Mat::zeros(k.height, k.width, CV_8U);
+      cv::absdiff(clean_depth(cv::Rect(1, 0, k.width - 1, k.height)), clean_depth(cv::Rect(0, 0, k.width - 1, k.height)), dx);
+      cv::absdiff(clean_depth(cv::Rect(0, 1, k.width, k.height - 1)), clean_depth(cv::Rect(0, 0, k.width, k.height - 1)), dy);
+      edge(cv::Rect(0, 0, k.width - 1, k.height)) |= dx > 0.02f;
+      edge(cv::Rect(0, 0, k.width, k.height - 1)) |= dy > 0.02f;
+      cv::dilate(edge, edge, cv::Mat());
+      cv::Mat u(k.height, k.width, CV_32F);
+      cv_rng.fill(u, cv::RNG::UNIFORM, 0.0, 1.0);
+      depth.setTo(0, edge & (u < static_cast<float>(noise.edge_dropout)));
+    }
     if (noise.hole_rate > 0) {
       const int holes = static_cast<int>(noise.hole_rate * k.width * k.height / 1e4);
       for (int i = 0; i < holes; ++i) {
