@@ -29,24 +29,16 @@ int main(int argc, char** argv) {
   app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(log_level)); });
 
   // Subcommands, one line each.
-  macsi::apps::AddExperimentCommand(app);
   macsi::apps::AddCatalogueCommand(app);
   macsi::apps::AddRenderCommand(app);
   macsi::apps::AddObjectsCommand(app);
-  macsi::apps::AddEvalDbCommand(app);
-  macsi::apps::AddCaregiverCommand(app);
   macsi::apps::AddPerceiveCommand(app);
-  macsi::apps::AddNodeCommand(app);
-  macsi::apps::AddLaunchCommand(app);
-  macsi::apps::AddRecordCommand(app);
 
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print their figures as JSON");
   bench->require_subcommand(1);
   // Benchmarks, one line each.
   macsi::apps::AddBenchSim(*bench);
-  macsi::apps::AddBenchCaregiver(*bench);
   macsi::apps::AddBenchPerceptionMotion(*bench);
-  macsi::apps::AddBenchMiddleware(*bench);
 
   try {
     app.parse(argc, argv);
