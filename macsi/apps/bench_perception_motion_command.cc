@@ -3,11 +3,13 @@
 // robot/human/object categorisation) at 640x480 on one core. Frames are rendered beforehand: a
 // synthetic tabletop with a robot hand (with proprioception), a caregiver hand and three objects,
 // and, when opencv-doc is installed, vtest.avi resized to 640x480 (people walking, no depth).
-// Prints JSON.
+// Prints JSON: wall-clock and thread CPU time per frame (the CPU figure is the one-core cost; the
+// wall figure also counts time other processes held the core).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -93,8 +95,16 @@ Recorded Vtest(const std::filesystem::path& video, int frames) {
   return rec;
 }
 
+// CPU time of the calling thread, ms: on a shared machine the wall clock also counts the time
+// other processes held the core; with one OpenCV thread all the work runs on this thread.
+double ThreadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
 nlohmann::json Run(const Recorded& rec, int repeats) {
-  std::vector<double> ms;
+  std::vector<double> ms, cpu_ms;
   MotionStageTimes sum;
   int static_frames = 0;
   for (int r = 0; r < repeats; ++r) {
@@ -102,7 +112,9 @@ nlohmann::json Run(const Recorded& rec, int repeats) {
     for (size_t i = 0; i < rec.frames.size(); ++i) {
       const Proprioception* p = rec.proprioception.empty() ? nullptr : &rec.proprioception[i];
       const auto t0 = Clock::now();
+      const double c0 = ThreadCpuMs();
       const SceneEntities scene = perception.Process(rec.frames[i], p);
+      cpu_ms.push_back(ThreadCpuMs() - c0);
       ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
       const MotionStageTimes& t = perception.motion().last_times();
       sum.workspace += t.workspace;
@@ -121,14 +133,23 @@ nlohmann::json Run(const Recorded& rec, int repeats) {
   mean /= n;
   std::vector<double> sorted = ms;
   std::sort(sorted.begin(), sorted.end());
+  double cpu_mean = 0;
+  for (double x : cpu_ms) cpu_mean += x;
+  cpu_mean /= n;
+  std::vector<double> cpu_sorted = cpu_ms;
+  std::sort(cpu_sorted.begin(), cpu_sorted.end());
   return {{"frames", ms.size()},
+          {"cpu_ms_per_frame_mean", cpu_mean},
+          {"cpu_ms_per_frame_median", cpu_sorted[cpu_sorted.size() / 2]},
+          {"cpu_ms_per_frame_p95", cpu_sorted[static_cast<size_t>(0.95 * (cpu_sorted.size() - 1))]},
+          {"frames_per_s_one_core_cpu", 1000.0 / cpu_mean},
           {"width", rec.frames.front().bgr.cols},
           {"height", rec.frames.front().bgr.rows},
           {"depth", rec.frames.front().has_depth()},
           {"ms_per_frame_mean", mean},
           {"ms_per_frame_median", sorted[sorted.size() / 2]},
           {"ms_per_frame_p95", sorted[static_cast<size_t>(0.95 * (sorted.size() - 1))]},
-          {"frames_per_s", 1000.0 / mean},
+          {"frames_per_s_wall", 1000.0 / mean},
           {"static_segmentation_frames", static_frames},
           {"stage_ms_mean",
            {{"workspace", sum.workspace / n}, {"features", sum.features / n}, {"flow", sum.flow / n},

@@ -56,7 +56,8 @@ OpenedSource OpenVideo(const std::string& file, const FrameSourceOptions& option
   return out;
 }
 
-// The source kinds of --source KIND:ARG, one line each.
+// The source kinds of --source KIND:ARG, one line each. A simulated scene is one more line,
+// {"sim", OpenSim}, with an opener that also returns the robot's proprioception per frame.
 std::map<std::string, SourceOpener> SourceOpeners() {
   return {
       {"images", OpenImages},
