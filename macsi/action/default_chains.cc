@@ -63,10 +63,18 @@ chains:
       - {do: reach, at: "hand + vec(0, 0, 0.03)", orientation: keep, speed: 0.15}
       - {do: reach, at: "hand + vec(0, 0, height - 0.03)", orientation: keep, constraint: closing_axis, speed: 0.25, best_effort: "yes"}
   - name: withdraw
-    doc: raise the hand, then go back to the rest posture
+    doc: raise the hand keeping its orientation, then go back to the rest posture
     params: {clearance: 0.10}
     steps:
       - {do: reach, at: "hand + vec(0, 0, clearance)", orientation: keep, constraint: closing_axis, speed: 0.3, best_effort: "yes"}
+      - {do: home}
+  - name: withdraw_open
+    doc: >-
+      after letting go: raise the open hand straight up (fingers down, the arm choosing the
+      lean) by `clearance` and at least to `safe_z`, then go back to the rest posture
+    params: {clearance: 0.10, safe_z: 0.2}
+    steps:
+      - {do: reach, at: "vec(hand.x, hand.y, max(hand.z + clearance, safe_z))", speed: 0.3, best_effort: "yes"}
       - {do: home}
 
   # ---------------- complex actions ----------------
@@ -90,7 +98,7 @@ chains:
       - {chain: lift_hand, with: {height: drop_height}}
       - {do: release, duration: 0.15}
       - {do: wait, duration: 0.3}
-      - {chain: withdraw}
+      - {chain: withdraw_open}
   - name: push_left
     doc: >-
       reach beside the object on its right, lower the closed hand, move it along +y at a fixed
@@ -147,7 +155,7 @@ chains:
       - {chain: lift_hand, with: {height: rotate_lift}}
       - {do: reach, at: "grasp_point + vec(0, 0, 0.005)", yaw: "yaw + angle", speed: 0.15, until: contact}
       - {do: release}
-      - {chain: withdraw}
+      - {chain: withdraw_open}
   - name: put_on
     doc: take, lift, carry above the point `place`, lower it from the top until contact, release, withdraw
     params: {carry_height: 0.15}
@@ -160,12 +168,13 @@ chains:
       - {do: reach, at: "vec(place.x, place.y, hand.z)", yaw: yaw, path: joint}
       - {do: reach, at: "vec(place.x, place.y, place.z + grasp_point.z - 0.01)", yaw: yaw, speed: 0.12, until: contact}
       - {do: release}
-      - {chain: withdraw}
+      - {chain: withdraw_open}
   - name: observe
     doc: >-
-      take, lift, bring the hand before the head camera and turn it to show the object from
-      several sides, put it back where it was, withdraw
-    params: {show_x: 0.32, show_z: 0.20, show_roll: 0.6}
+      take, lift, bring the hand before the head camera, look at it and turn it about the
+      vertical both ways so that the object between the pads shows its sides to the camera
+      through the open side of the grip, put it back where it was, withdraw
+    params: {show_x: 0.32, show_z: 0.20, show_turn: 0.7}
     let:
       - show_point: "vec(show_x, 0.5 * target.y, show_z)"
     steps:
@@ -173,14 +182,14 @@ chains:
       - {do: look, at: target}
       - {chain: pick}
       - {chain: lift_hand, with: {height: 0.1}}
-      - {do: reach, at: show_point, orientation: toward, toward: head, roll: 0, speed: 0.25}
+      - {do: reach, at: show_point, yaw: yaw, speed: 0.25, best_effort: "yes"}
       - {do: look, at: show_point, wait: "yes"}
-      - {do: reach, at: show_point, orientation: toward, toward: head, roll: show_roll, duration: 0.8}
-      - {do: reach, at: show_point, orientation: toward, toward: head, roll: -show_roll, duration: 1.2}
-      - {do: reach, at: "grasp_point + vec(0, 0, 0.06)", yaw: yaw, speed: 0.25}
+      - {do: reach, at: hand, yaw: "yaw + show_turn", duration: 0.8, best_effort: "yes"}
+      - {do: reach, at: hand, yaw: "yaw - show_turn", duration: 1.2, best_effort: "yes"}
+      - {do: reach, at: "grasp_point + vec(0, 0, 0.1)", yaw: yaw, speed: 0.25, best_effort: "yes"}
       - {do: reach, at: "grasp_point + vec(0, 0, 0.005)", yaw: yaw, speed: 0.12, until: contact}
       - {do: release}
-      - {chain: withdraw}
+      - {chain: withdraw_open}
   - name: give
     doc: take, lift, reach towards the caregiver across the table, release, withdraw
     params: {give_x: 0.46, give_z: 0.2}
@@ -192,14 +201,15 @@ chains:
       - {do: reach, at: "vec(give_x, 0.5 * target.y, give_z)", yaw: yaw, speed: 0.25}
       - {do: release}
       - {do: wait, duration: 0.5}
-      - {chain: withdraw}
+      - {chain: withdraw_open}
 
   # ---------------- reflexes (run with reflexes disabled) ----------------
   - name: reflex_contact
-    doc: stop, back off upwards, rest
+    doc: stop, back off upwards, let go of anything held, rest
     steps:
       - {do: stop}
       - {do: reach, at: "hand + vec(0, 0, 0.05)", orientation: keep, constraint: closing_axis, duration: 0.5, best_effort: "yes"}
+      - {do: release, duration: 0.2}
       - {do: home}
   - name: reflex_object_lost
     doc: stop, open the hand, back off upwards, rest
@@ -215,9 +225,10 @@ chains:
       - {do: reach, at: "hand + vec(0, 0, 0.08)", orientation: keep, constraint: closing_axis, duration: 0.6, best_effort: "yes"}
       - {do: home}
   - name: reflex_out_of_reach
-    doc: stop and rest
+    doc: stop, let go of anything held, rest
     steps:
       - {do: stop}
+      - {do: release, duration: 0.2}
       - {do: home}
 )yaml";
 }

@@ -414,12 +414,17 @@ ActionExecutor::StepStatus ActionExecutor::RunStep(Run& run, const StepSpec& ste
   }
   if (kind == "home") {
     const double duration = number("duration", config_.home_duration_s);
-    std::vector<int> joints = body_.ArmJoints(run.arm);
-    joints.insert(joints.end(), std::begin(kTorsoAndNeck), std::end(kTorsoAndNeck));
+    // the elbow and wrist fold first (the hand rises towards the shoulder), the shoulder and
+    // torso follow over the whole duration: the hand does not sweep low over the table
+    const std::vector<int> arm = body_.ArmJoints(run.arm);
     const std::vector<double> home = body_.HomePosture();
-    std::vector<double> q;
-    for (int j : joints) q.push_back(home[j]);
-    body_.MoveJoints(joints, q, duration);
+    std::vector<int> first(arm.begin() + 3, arm.end()), rest(arm.begin(), arm.begin() + 3);
+    rest.insert(rest.end(), std::begin(kTorsoAndNeck), std::end(kTorsoAndNeck));
+    std::vector<double> q_first, q_rest;
+    for (int j : first) q_first.push_back(home[j]);
+    for (int j : rest) q_rest.push_back(home[j]);
+    body_.MoveJoints(first, q_first, 0.6 * duration);
+    body_.MoveJoints(rest, q_rest, duration);
     return finish(settle_after_motion(duration, true, false), "done");
   }
   if (kind == "reach") {
