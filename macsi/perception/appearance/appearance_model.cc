@@ -161,18 +161,25 @@ Recognition AppearanceModel::RecognizeFiltered(const LowLevelFeatures& f,
   const int max_results = config_.recognition.max_results;
   // more candidates than returned views, so that the entity ranking sees several per entity
   const std::vector<ViewScore> scores = index_.Query(q.index, std::max(50, max_results), filter);
-  std::vector<bool> entity_listed(entities_.size(), false);
+  // entity likelihood: the entity is seen when either of its two best-matching views is (a
+  // query between two learned poses resembles both), 1 - (1 - p1)(1 - p2)
+  std::vector<int> entity_slot(entities_.size(), -1), entity_hits(entities_.size(), 0);
   for (const ViewScore& s : scores) {
     const ViewRecord& v = views_[s.view];
     const EntityRecord& e = entities_[v.entity];
     if (static_cast<int>(r.views.size()) < max_results)
       r.views.push_back({s.view, v.entity, e.label, s.score, EntityViews(v.entity)});
-    // views come best first: an entity's first view is its best one
-    if (!entity_listed[v.entity]) {
-      entity_listed[v.entity] = true;
+    if (entity_slot[v.entity] < 0) {
+      entity_slot[v.entity] = static_cast<int>(r.entities.size());
       r.entities.push_back({v.entity, e.label, s.score, EntityViews(v.entity)});
+    } else if (entity_hits[v.entity] == 1) {
+      double& p = r.entities[entity_slot[v.entity]].likelihood;
+      p = 1.0 - (1.0 - p) * (1.0 - s.score);
     }
+    ++entity_hits[v.entity];
   }
+  std::stable_sort(r.entities.begin(), r.entities.end(),
+                   [](const EntityMatch& a, const EntityMatch& b) { return a.likelihood > b.likelihood; });
   r.unknown = r.views.empty() || r.views[0].likelihood < config_.recognition.unknown_likelihood;
   return r;
 }

@@ -50,22 +50,24 @@ struct ViewMatch {
 struct EntityMatch {
   uint32_t entity = 0;
   std::string label;
-  double likelihood = 0;  ///< [0, 1]: the best likelihood among the entity's views
+  /// [0, 1]: 1 - (1 - p1)(1 - p2) over the likelihoods of the entity's two best-matching views
+  /// (a view between two learned poses resembles both)
+  double likelihood = 0;
   int views = 0;          ///< known views of the entity
 };
 
 /// The answer to a recognition query.
 struct Recognition {
   std::vector<ViewMatch> views;       ///< best first; the top two feed the competence formula
-  std::vector<EntityMatch> entities;  ///< best first
-  bool unknown = true;  ///< nothing known matches (no view, or best likelihood below threshold)
+  std::vector<EntityMatch> entities;  ///< best first (entity recognition from the views)
+  bool unknown = true;  ///< nothing known matches (no view, or best view likelihood below threshold)
   int keypoints = 0;    ///< low-level features of the query
   int superpixels = 0;
   int mid_features = 0;        ///< mid-feature occurrences of the query
   int known_mid_features = 0;  ///< ... whose word is in the mid-feature dictionary
 
-  /// The label of the best view, or "" when unknown.
-  std::string BestLabel() const { return unknown || views.empty() ? std::string() : views[0].label; }
+  /// The label of the best entity, or "" when unknown.
+  std::string BestLabel() const { return unknown || entities.empty() ? std::string() : entities[0].label; }
   /// The likelihood of the best view (0 when there is none).
   double BestLikelihood() const { return views.empty() ? 0.0 : views[0].likelihood; }
 };

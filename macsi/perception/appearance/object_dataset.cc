@@ -181,7 +181,7 @@ BenchResult RunObjectBench(const ObjectDataset& ds, const AppearanceConfig& conf
   // recognition of every other view
   std::map<std::string, int> tp, fp, fn;
   std::map<int, std::pair<int, int>> by_angle;  // degrees -> (correct, total)
-  int correct = 0, unknown = 0;
+  int correct = 0, closed_correct = 0, unknown = 0;
   for (const DatasetImage& img : ds.images) {
     if (img.train && is_learned(img.label)) continue;
     cv::Mat bgr, mask;
@@ -195,6 +195,7 @@ BenchResult RunObjectBench(const ObjectDataset& ds, const AppearanceConfig& conf
     if (options.details) {
       BenchResult::Answer a{img.path.filename().string(), img.label, !is_learned(img.label), {}};
       for (const ViewMatch& v : rec.views) a.views.push_back({v.label, v.likelihood});
+      a.known_mid_fraction = rec.mid_features ? double(rec.known_mid_features) / rec.mid_features : 0;
       r.answers.push_back(std::move(a));
     }
     if (!is_learned(img.label)) {
@@ -205,6 +206,7 @@ BenchResult RunObjectBench(const ObjectDataset& ds, const AppearanceConfig& conf
     }
     ++r.test_images;
     const bool ok = answer == img.label;
+    closed_correct += !rec.entities.empty() && rec.entities[0].label == img.label;
     (ok ? right : wrong).push_back(rec.BestLikelihood());
     if (ok) {
       ++correct;
@@ -229,6 +231,7 @@ BenchResult RunObjectBench(const ObjectDataset& ds, const AppearanceConfig& conf
   }
 
   r.accuracy = r.test_images ? double(correct) / r.test_images : 0;
+  r.closed_set_accuracy = r.test_images ? double(closed_correct) / r.test_images : 0;
   r.unknown_rate = r.test_images ? double(unknown) / r.test_images : 0;
   double f1_sum = 0;
   for (const std::string& label : learned) {
@@ -264,6 +267,7 @@ BenchResult RunObjectBench(const ObjectDataset& ds, const AppearanceConfig& conf
 nlohmann::json BenchResultToJson(const BenchResult& r) {
   nlohmann::json j;
   j["accuracy"] = r.accuracy;
+  j["closed_set_accuracy"] = r.closed_set_accuracy;
   j["macro_f1"] = r.macro_f1;
   nlohmann::json per = nlohmann::json::object();
   for (const auto& [label, f1] : r.per_object_f1) per[label] = f1;
@@ -302,7 +306,8 @@ nlohmann::json BenchResultToJson(const BenchResult& r) {
     for (const auto& a : r.answers) {
       nlohmann::json views = nlohmann::json::array();
       for (const auto& [label, p] : a.views) views.push_back({label, p});
-      answers.push_back({{"image", a.image}, {"truth", a.truth}, {"holdout", a.holdout}, {"views", views}});
+      answers.push_back({{"image", a.image}, {"truth", a.truth}, {"holdout", a.holdout}, {"views", views},
+                         {"known_mid_fraction", a.known_mid_fraction}});
     }
     j["answers"] = answers;
   }

@@ -63,7 +63,8 @@ struct BenchOptions {
 
 /// Figures of one benchmark run.
 struct BenchResult {
-  double accuracy = 0;
+  double accuracy = 0;             ///< right answers / test images ("unknown" is wrong)
+  double closed_set_accuracy = 0;  ///< the same when the best entity is always taken (no rejection)
   double macro_f1 = 0;
   std::vector<std::pair<std::string, double>> per_object_f1;
   double unknown_rate = 0;
@@ -93,6 +94,7 @@ struct BenchResult {
     std::string image, truth;
     bool holdout = false;
     std::vector<std::pair<std::string, double>> views;  ///< ranked (label, likelihood)
+    double known_mid_fraction = 0;  ///< the query's mid-features whose word is known
   };
   std::vector<Answer> answers;  ///< with BenchOptions::details
 };

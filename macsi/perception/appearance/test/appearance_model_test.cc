@@ -58,7 +58,18 @@ TEST(AppearanceModelTest, RecognisesNewViewsOfLearnedObjects) {
         }
         EXPECT_EQ(r.views[j].label_views, m.ViewsOfLabel(r.views[j].label));
       }
-      EXPECT_EQ(r.entities.front().label, r.views.front().label);
+      // entities: ranked, each at least as likely as its best view, at most 1
+      for (size_t j = 0; j < r.entities.size(); ++j) {
+        const EntityMatch& e = r.entities[j];
+        if (j > 0) {
+          EXPECT_LE(e.likelihood, r.entities[j - 1].likelihood);
+        }
+        EXPECT_LE(e.likelihood, 1.0);
+        for (const ViewMatch& v : r.views)
+          if (v.entity == e.entity) {
+            EXPECT_GE(e.likelihood, v.likelihood);
+          }
+      }
     }
   }
   EXPECT_GE(right, total - 1) << right << "/" << total;
