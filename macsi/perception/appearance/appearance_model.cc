@@ -149,6 +149,21 @@ Recognition AppearanceModel::Recognize(const LowLevelFeatures& features) const {
   return RecognizeFiltered(features, nullptr);
 }
 
+Recognition AppearanceModel::RecognizeLabel(const AppearanceInput& input, std::string_view label) const {
+  return RecognizeLabel(Extract(input), label);
+}
+
+Recognition AppearanceModel::RecognizeLabel(const LowLevelFeatures& features, std::string_view label) const {
+  const int64_t e = FindEntity(label);
+  if (e < 0) {
+    Recognition none;
+    none.keypoints = static_cast<int>(features.keypoints.size());
+    none.superpixels = static_cast<int>(features.superpixels.size());
+    return none;
+  }
+  return RecognizeFiltered(features, [&](uint32_t v) { return views_[v].entity == static_cast<uint32_t>(e); });
+}
+
 Recognition AppearanceModel::RecognizeFiltered(const LowLevelFeatures& f,
                                                const std::function<bool(uint32_t)>& filter) const {
   Recognition r;

@@ -152,6 +152,11 @@ class AppearanceModel {
   Recognition Recognize(const AppearanceInput& input) const;
   Recognition Recognize(const LowLevelFeatures& features) const;
 
+  /// Recognition among the views of one label only (e.g. to re-identify a tracked entity whose
+  /// label is known); empty views when the label is unknown.
+  Recognition RecognizeLabel(const AppearanceInput& input, std::string_view label) const;
+  Recognition RecognizeLabel(const LowLevelFeatures& features, std::string_view label) const;
+
   /// Learns a view of the entity labelled label: the best view of that label is reinforced when
   /// its likelihood reaches recognition.new_view_likelihood, otherwise a new view is created;
   /// descriptors without a word within the radius become new words. An empty label learns

@@ -75,6 +75,18 @@ TEST(AppearanceModelTest, RecognisesNewViewsOfLearnedObjects) {
   EXPECT_GE(right, total - 1) << right << "/" << total;
 }
 
+TEST(AppearanceModelTest, RecognizeLabelLooksAtOneLabelOnly) {
+  std::vector<SyntheticObject> objects;
+  const AppearanceModel m = Trained(3, &objects);
+  const SyntheticObject v = WarpObject(objects[0], 10, 1.0, {1, 1}, 3, 4);
+  const Recognition own = m.RecognizeLabel(In(v), "obj0"), other = m.RecognizeLabel(In(v), "obj2");
+  ASSERT_FALSE(own.views.empty());
+  for (const ViewMatch& x : own.views) EXPECT_EQ(x.label, "obj0");
+  for (const ViewMatch& x : other.views) EXPECT_EQ(x.label, "obj2");
+  EXPECT_GT(own.BestLikelihood(), 2 * other.BestLikelihood());
+  EXPECT_TRUE(m.RecognizeLabel(In(v), "nobody").views.empty());
+}
+
 TEST(AppearanceModelTest, UnseenObjectIsUnknownOrWeak) {
   const AppearanceModel m = Trained(4);
   const Recognition r = m.Recognize(In(MakeSyntheticObject(999)));
