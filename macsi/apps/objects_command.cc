@@ -32,12 +32,14 @@ AppearanceConfig ResolveConfig(const std::string& config_path, const std::string
   return c;
 }
 
-// An image and its mask: the mask file if given, else the alpha channel, else the whole image.
+// An image and its mask: the mask file if given, else the alpha channel, else (dark_background)
+// the pixels brighter than a black background, else the whole image.
 AppearanceInput ReadInput(const std::string& image_path, const std::string& mask_path,
-                          const std::string& depth_path) {
+                          const std::string& depth_path, bool dark_background) {
   AppearanceInput in;
   appearance::DatasetImage img{image_path, "", 0, false};
-  appearance::ReadDatasetImage(img, appearance::DatasetLayout::kFolders, &in.bgr, &in.mask);
+  appearance::ReadDatasetImage(img, dark_background ? appearance::DatasetLayout::kCoil : appearance::DatasetLayout::kFolders,
+                               &in.bgr, &in.mask);
   if (!mask_path.empty()) {
     cv::Mat m = cv::imread(mask_path, cv::IMREAD_GRAYSCALE);
     if (m.empty()) Fail("cannot decode mask ", mask_path);
@@ -134,6 +136,7 @@ void AddLearn(CLI::App& objects) {
   struct Opts {
     std::string model, label, mask, depth, features, config;
     std::vector<std::string> images;
+    bool dark = false;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = objects.add_subcommand("learn", "Learn views of a labelled object into a model file (created if absent)");
@@ -144,6 +147,7 @@ void AddLearn(CLI::App& objects) {
   cmd->add_option("--depth", o->depth, "Depth PNG in millimetres for a single --image");
   cmd->add_option("--features", o->features, "New model only: sift (default) or orb");
   cmd->add_option("--config", o->config, "New model only: appearance config YAML");
+  cmd->add_flag("--dark-background", o->dark, "Without a mask or alpha: the object is what is brighter than black");
   cmd->callback([o] {
     if ((!o->mask.empty() || !o->depth.empty()) && o->images.size() != 1)
       Fail("--mask and --depth go with exactly one --image");
@@ -153,7 +157,7 @@ void AddLearn(CLI::App& objects) {
     AppearanceModel model = exists ? AppearanceModel::Load(o->model) : AppearanceModel(ResolveConfig(o->config, o->features));
     nlohmann::json learned = nlohmann::json::array();
     for (const std::string& image : o->images) {
-      const auto out = model.Learn(ReadInput(image, o->mask, o->depth), o->label);
+      const auto out = model.Learn(ReadInput(image, o->mask, o->depth, o->dark), o->label);
       learned.push_back({{"image", image}, {"learned", out.learned}, {"view", out.view},
                          {"new_view", out.new_view}, {"likelihood_before", out.likelihood},
                          {"new_keypoint_words", out.new_keypoint_words}});
@@ -167,6 +171,7 @@ void AddRecognize(CLI::App& objects) {
   struct Opts {
     std::string model, mask, depth;
     std::vector<std::string> images;
+    bool dark = false;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = objects.add_subcommand("recognize", "Rank the known views for image(s); never changes the model");
@@ -174,13 +179,14 @@ void AddRecognize(CLI::App& objects) {
   cmd->add_option("--image", o->images, "Image file(s)")->required();
   cmd->add_option("--mask", o->mask, "Mask image for a single --image");
   cmd->add_option("--depth", o->depth, "Depth PNG in millimetres for a single --image");
+  cmd->add_flag("--dark-background", o->dark, "Without a mask or alpha: the object is what is brighter than black");
   cmd->callback([o] {
     if ((!o->mask.empty() || !o->depth.empty()) && o->images.size() != 1)
       Fail("--mask and --depth go with exactly one --image");
     const AppearanceModel model = AppearanceModel::Load(o->model);
     nlohmann::json out = nlohmann::json::array();
     for (const std::string& image : o->images) {
-      nlohmann::json r = RecognitionJson(model.Recognize(ReadInput(image, o->mask, o->depth)));
+      nlohmann::json r = RecognitionJson(model.Recognize(ReadInput(image, o->mask, o->depth, o->dark)));
       r["image"] = image;
       out.push_back(r);
     }
