@@ -11,10 +11,14 @@ namespace macsi::apps {
 void AddCatalogueCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 void AddObjectsCommand(CLI::App& app);
+void AddNodeCommand(CLI::App& app);
+void AddLaunchCommand(CLI::App& app);
+void AddRecordCommand(CLI::App& app);
 void AddPerceiveCommand(CLI::App& app);
 
 /// Benchmarks: each adds one subcommand to `macsi bench`.
 void AddBenchSim(CLI::App& bench);
+void AddBenchMiddleware(CLI::App& bench);
 void AddBenchPerceptionMotion(CLI::App& bench);
 // (one line each)
 

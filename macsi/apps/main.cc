@@ -32,12 +32,16 @@ int main(int argc, char** argv) {
   macsi::apps::AddCatalogueCommand(app);
   macsi::apps::AddRenderCommand(app);
   macsi::apps::AddObjectsCommand(app);
+  macsi::apps::AddNodeCommand(app);
+  macsi::apps::AddLaunchCommand(app);
+  macsi::apps::AddRecordCommand(app);
   macsi::apps::AddPerceiveCommand(app);
 
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print their figures as JSON");
   bench->require_subcommand(1);
   // Benchmarks, one line each.
   macsi::apps::AddBenchSim(*bench);
+  macsi::apps::AddBenchMiddleware(*bench);
   macsi::apps::AddBenchPerceptionMotion(*bench);
 
   try {
