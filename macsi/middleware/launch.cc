@@ -89,7 +89,10 @@ void Launcher::Start(Running& r) {
 
 int Launcher::Run(StopSignals& stop) {
   EnsureDirectory(config_.log_dir);
-  const int cleaned = CleanZombieSharedMemory();
+  ParticipantConfig domain;
+  if (config_.domain_id >= 0) domain.domain_id = config_.domain_id;
+  const int domain_id = config_.domain_id >= 0 ? config_.domain_id : ResolveDomainId(domain);
+  const int cleaned = CleanZombieSharedMemory("/dev/shm", domain_id);
   if (cleaned) spdlog::info("launch: removed {} stale shared-memory files", cleaned);
   int status = 0;
   bool stopping = false;
@@ -133,7 +136,7 @@ int Launcher::Run(StopSignals& stop) {
     const int s = r.child->Stop(config_.stop_timeout_s);
     spdlog::info("launch: stopped {} (status {})", r.spec.name, s);
   }
-  const int removed = CleanZombieSharedMemory();
+  const int removed = CleanZombieSharedMemory("/dev/shm", domain_id);
   if (removed) spdlog::info("launch: removed {} shared-memory files left by dead processes", removed);
   return status;
 }

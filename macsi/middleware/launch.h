@@ -18,7 +18,8 @@
 ///     - name: tool
 ///       command: [/bin/sh, -c, "echo hi"]   # any program instead of node:
 /// The launch stops every process (in reverse order) on SIGINT/SIGTERM or when a stop_all
-/// process exits, then removes the shared-memory files that dead processes left in /dev/shm.
+/// process exits, then removes the shared-memory files that dead processes left in /dev/shm
+/// (ports of the launch's domain only).
 /// Exit status: that of the stop_all process that ended the run, 0 after a signal.
 
 #include <filesystem>

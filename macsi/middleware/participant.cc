@@ -357,7 +357,7 @@ bool Locked(const std::filesystem::path& p) {
 }
 }  // namespace
 
-int CleanZombieSharedMemory(const std::string& dir) {
+int CleanZombieSharedMemory(const std::string& dir, int domain_id) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return 0;
@@ -373,6 +373,11 @@ int CleanZombieSharedMemory(const std::string& dir) {
     const bool seg = std::regex_match(f, segment_lock);
     const bool port = std::regex_match(f, port_lock);
     if (!seg && !port) continue;
+    if (port && domain_id >= 0) {
+      const int number = std::stoi(f.substr(13, f.size() - 16));
+      const int first = 7400 + 250 * domain_id;
+      if (number < first || number >= first + 250) continue;
+    }
     if (!fs::exists(p, ec) || Locked(p)) continue;
     const std::string base = f.substr(0, f.size() - 3);
     std::vector<fs::path> victims = {p, p.parent_path() / base};

@@ -39,7 +39,7 @@ struct TransportConfig {
   bool shared_memory = true;
   /// Shared-memory segment per participant, bytes: holds several 640x480 RGB-D frames
   /// (2.15 MB each) in flight; see README.md for the measurements behind the default.
-  uint32_t shm_segment_bytes = 32u << 20;
+  uint32_t shm_segment_bytes = 64u << 20;
   /// UDP socket buffers, bytes (the kernel caps them at net.core.rmem_max / wmem_max): a
   /// 2 MB frame arrives as ~35 fragments in one burst.
   uint32_t udp_socket_buffer_bytes = 4u << 20;
@@ -163,7 +163,10 @@ std::string DdsTopicName(const std::string& ros_topic);
 std::string RosTopicName(const std::string& dds_topic);
 
 /// Removes the shared-memory files (/dev/shm/fastrtps_*) whose owner process is gone,
-/// as `fastdds shm clean` does (a live owner holds a lock on each). Returns files removed.
-int CleanZombieSharedMemory(const std::string& dir = "/dev/shm");
+/// as `fastdds shm clean` does (a live owner holds a lock on each). With domain_id >= 0 only
+/// that domain's ports are touched (a live peer of another domain may still hold a dead port,
+/// and freeing its number lets a new participant reuse it; see participant.cc). Returns the
+/// number of files removed.
+int CleanZombieSharedMemory(const std::string& dir = "/dev/shm", int domain_id = -1);
 
 }  // namespace macsi::middleware

@@ -213,6 +213,11 @@ bool RgbdPublisher::WaitForSubscribers(int n, double timeout_s) const {
          info_.WaitForSubscribers(n, timeout_s) && frame_info_.WaitForSubscribers(n, timeout_s);
 }
 
+bool RgbdPublisher::WaitForAcknowledgments(double timeout_s) {
+  return frame_info_.WaitForAcknowledgments(timeout_s) && info_.WaitForAcknowledgments(timeout_s) &&
+         color_.WaitForAcknowledgments(timeout_s) && depth_.WaitForAcknowledgments(timeout_s);
+}
+
 struct RgbdSubscriber::State {
   struct Partial {
     std::optional<cv::Mat> color, depth;

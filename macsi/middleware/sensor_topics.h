@@ -51,6 +51,8 @@ class RgbdPublisher {
   /// Publishes the four parts; false if one was refused.
   bool Publish(const RgbdFrame& frame);
   bool WaitForSubscribers(int n, double timeout_s) const;
+  /// Waits until the reliable subscribers acknowledged every part written so far.
+  bool WaitForAcknowledgments(double timeout_s);
 
  private:
   RgbdTopics topics_;

@@ -88,6 +88,7 @@ int SendFrames(Participant& p, const StreamSendConfig& c) {
     f.time_s = MonotonicSeconds();
     if (pub.Publish(f)) ++sent;
   }
+  pub.WaitForAcknowledgments(10);  // the receiver has everything before we leave
   return sent;
 }
 
