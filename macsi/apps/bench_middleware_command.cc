@@ -77,7 +77,7 @@ void AddBenchMiddleware(CLI::App& bench) {
     ::setenv("MACSI_DOMAIN_ID", std::to_string(1 + ::getpid() % 230).c_str(), 1);
     nlohmann::json out;
     out["frame"] = {{"width", 640}, {"height", 480}, {"bytes", 640 * 480 * 3 + 640 * 480 * 4},
-                    {"transport", o->shared_memory ? "shared memory (32 MB segment)" : "UDP loopback"}};
+                    {"transport", o->shared_memory ? "shared memory (64 MB segment)" : "UDP loopback"}};
     for (double rate : o->rates) out["runs"].push_back(RunOne(*o, rate));
     std::printf("%s\n", out.dump(2).c_str());
   });
