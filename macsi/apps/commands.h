@@ -11,6 +11,8 @@ namespace macsi::apps {
 void AddCatalogueCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 void AddObjectsCommand(CLI::App& app);
+void AddEvalDbCommand(CLI::App& app);
+void AddCaregiverCommand(CLI::App& app);
 void AddNodeCommand(CLI::App& app);
 void AddLaunchCommand(CLI::App& app);
 void AddRecordCommand(CLI::App& app);
@@ -18,6 +20,7 @@ void AddPerceiveCommand(CLI::App& app);
 
 /// Benchmarks: each adds one subcommand to `macsi bench`.
 void AddBenchSim(CLI::App& bench);
+void AddBenchCaregiver(CLI::App& bench);
 void AddBenchMiddleware(CLI::App& bench);
 void AddBenchPerceptionMotion(CLI::App& bench);
 // (one line each)

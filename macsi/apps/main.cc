@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
   macsi::apps::AddCatalogueCommand(app);
   macsi::apps::AddRenderCommand(app);
   macsi::apps::AddObjectsCommand(app);
+  macsi::apps::AddEvalDbCommand(app);
+  macsi::apps::AddCaregiverCommand(app);
   macsi::apps::AddNodeCommand(app);
   macsi::apps::AddLaunchCommand(app);
   macsi::apps::AddRecordCommand(app);
@@ -41,6 +43,7 @@ int main(int argc, char** argv) {
   bench->require_subcommand(1);
   // Benchmarks, one line each.
   macsi::apps::AddBenchSim(*bench);
+  macsi::apps::AddBenchCaregiver(*bench);
   macsi::apps::AddBenchMiddleware(*bench);
   macsi::apps::AddBenchPerceptionMotion(*bench);
 

@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include "macsi/common/error.h"
@@ -150,6 +151,26 @@ std::string BehaviourOutcome::Describe() const {
   return os.str();
 }
 
+nlohmann::json ToJson(const BehaviourOutcome& o) {
+  return {{"behaviour", o.behaviour},
+          {"object", o.object},
+          {"change", o.change},
+          {"success", o.success},
+          {"message", o.message},
+          {"removed", o.removed},
+          {"intended_side", o.intended_side},
+          {"side_before", o.side_before},
+          {"yaw_before_rad", o.yaw_before_rad},
+          {"place_before", {o.place_before.x(), o.place_before.y()}},
+          {"side", o.side},
+          {"yaw_rad", o.yaw_rad},
+          {"place", {o.place.x(), o.place.y()}},
+          {"views_shown", o.views_shown},
+          {"start_s", o.start_s},
+          {"end_s", o.end_s},
+          {"duration_s", o.duration_s}};
+}
+
 // ---- the caregiver ----
 
 struct Caregiver::Impl {
@@ -258,12 +279,16 @@ struct Caregiver::Impl {
   }
 
   // ---- motion helpers ----
+  // Human duration of a motion of the hand from one pose to another.
   double Duration(const Pose& from, const Pose& to) const {
     const double d = (to.translation() - from.translation()).norm();
     const double a = AngleBetween(from.linear(), to.linear());
     return std::max({config.min_segment_s, d / config.reach_speed_m_s, a / config.turn_speed_rad_s});
   }
-  void MoveTo(const Pose& target) { hand.MoveTo(target, Duration(QueuedEnd(), target)); queued_end = target; }
+  void MoveTo(const Pose& target) {
+    hand.MoveTo(target, Duration(QueuedEnd(), target));
+    queued_end = target;
+  }
   // The pose the hand will have when the queue is done.
   Pose QueuedEnd() const { return hand.busy() ? queued_end : hand.pose(); }
   Pose queued_end = Pose::Identity();
@@ -611,7 +636,9 @@ struct Caregiver::Impl {
     return out;
   }
 
-  BehaviourOutcome Manipulate(const std::string& id, TimeObserver& observer, Rng& rng) {
+  BehaviourOutcome Manipulate(const std::string& id, TimeObserver& observer, Rng& rng, const ManipulateRequest& req) {
+    if (req.change && *req.change != "flip" && *req.change != "turn_and_move")
+      Fail("caregiver: unknown manipulation '", *req.change, "' (expected flip or turn_and_move)");
     BehaviourOutcome out;
     out.behaviour = "manipulate";
     out.object = id;
@@ -632,7 +659,8 @@ struct Caregiver::Impl {
     enum { kFlip, kTurnAndMove, kSmallMove } mode = kSmallMove;
     if (config.teacher == TeacherProfile::kUnbiased) {
       const bool can_flip = spec.sides.size() > 1 || single_look;
-      mode = can_flip && rng.Bernoulli(config.flip_probability) ? kFlip : kTurnAndMove;
+      const bool flip = req.change ? *req.change == "flip" : rng.Bernoulli(config.flip_probability);
+      mode = can_flip && flip ? kFlip : kTurnAndMove;
       if (mode == kFlip) {
         if (single_look) {
           R = R0 * Eigen::AngleAxisd(rng.Uniform(0.5 * kPi, kPi), RandomUnitVector(rng)).toRotationMatrix();
@@ -779,8 +807,9 @@ BehaviourOutcome Caregiver::Show(const std::string& id, TimeObserver& observer, 
   return impl_->Show(id, observer, rng);
 }
 
-BehaviourOutcome Caregiver::Manipulate(const std::string& id, TimeObserver& observer, Rng& rng) {
-  return impl_->Manipulate(id, observer, rng);
+BehaviourOutcome Caregiver::Manipulate(const std::string& id, TimeObserver& observer, Rng& rng,
+                                       const ManipulateRequest& request) {
+  return impl_->Manipulate(id, observer, rng, request);
 }
 
 std::vector<std::string> Caregiver::ClearTable(TimeObserver& observer, Rng& rng) {

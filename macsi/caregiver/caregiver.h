@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "macsi/common/geometry.h"
 #include "macsi/common/random.h"
 #include "macsi/common/time_observer.h"
@@ -130,6 +132,14 @@ struct PresentRequest {
   std::optional<Vec2> place;        ///< object centre on the table (robot frame, m)
 };
 
+/// A request to manipulate an object; the biased teacher ignores it (she always makes a small
+/// move that keeps the appearance).
+struct ManipulateRequest {
+  /// "flip" (another resting side; single-sided objects: a new orientation) or "turn_and_move"
+  /// (a turn about the vertical and a move); unset: her choice (flip_probability).
+  std::optional<std::string> change;
+};
+
 /// What a behaviour did.
 struct BehaviourOutcome {
   std::string behaviour;  ///< "present", "show", "manipulate"
@@ -151,6 +161,9 @@ struct BehaviourOutcome {
   /// One line for logs.
   std::string Describe() const;
 };
+
+/// The outcome as a JSON object (keys as the fields above; place as [x, y]).
+nlohmann::json ToJson(const BehaviourOutcome& outcome);
 
 /// A label given at the start: what the caregiver calls an object.
 struct ObjectLabel {
@@ -178,8 +191,10 @@ class Caregiver {
   /// Takes object id from the table, lifts it in front of the sensor, turns it to show several
   /// sides, puts it back (unbiased: on another side; biased: as it was) and withdraws.
   BehaviourOutcome Show(const std::string& id, TimeObserver& observer, Rng& rng);
-  /// Manipulates object id on the table as her profile does (see above) and withdraws.
-  BehaviourOutcome Manipulate(const std::string& id, TimeObserver& observer, Rng& rng);
+  /// Manipulates object id on the table as her profile does (see above) and withdraws. Throws
+  /// macsi::Error on an unknown requested change.
+  BehaviourOutcome Manipulate(const std::string& id, TimeObserver& observer, Rng& rng,
+                              const ManipulateRequest& request = {});
   /// Takes every object on the table back to the shelf; returns their ids.
   std::vector<std::string> ClearTable(TimeObserver& observer, Rng& rng);
 

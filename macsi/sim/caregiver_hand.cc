@@ -368,23 +368,28 @@ int CaregiverHand::CountOverlaps(const Pose& hand, const std::vector<Aabb>& obst
   return count;
 }
 
-bool CaregiverHand::InView(const CameraModel& camera) const {
-  const mjModel* m = MujocoAccess::model(world_);
+bool SphereInView(const Vec3& centre, double radius, const CameraModel& camera) {
   const CameraIntrinsics& k = camera.intrinsics;
-  const Pose T_camera_robot = camera.T_robot_camera.inverse();
-  // the four side planes of the frustum through the optical centre, pixel edges included
+  const Vec3 c = camera.T_robot_camera.inverse() * centre;
+  const double r = radius;
+  if (c.z() <= -r) return false;  // behind the camera
+  // the four side planes of the frustum through the optical centre
   const double a_left = (-0.5 - k.cx) / k.fx, a_right = (k.width - 0.5 - k.cx) / k.fx;
   const double b_top = (-0.5 - k.cy) / k.fy, b_bottom = (k.height - 0.5 - k.cy) / k.fy;
+  const double d_left = (c.x() - a_left * c.z()) / std::sqrt(1 + a_left * a_left);
+  const double d_right = (a_right * c.z() - c.x()) / std::sqrt(1 + a_right * a_right);
+  const double d_top = (c.y() - b_top * c.z()) / std::sqrt(1 + b_top * b_top);
+  const double d_bottom = (b_bottom * c.z() - c.y()) / std::sqrt(1 + b_bottom * b_bottom);
+  return d_left > -r && d_right > -r && d_top > -r && d_bottom > -r;
+}
+
+bool CaregiverHand::InView(const CameraModel& camera) const { return InViewAt(commanded_, camera); }
+
+bool CaregiverHand::InViewAt(const Pose& hand, const CameraModel& camera) const {
+  const mjModel* m = MujocoAccess::model(world_);
   for (int g : hand_geoms_) {
     const Pose local = MakePose(m->geom_pos + 3 * g, m->geom_quat + 4 * g);
-    const Vec3 c = T_camera_robot * (commanded_ * local).translation();
-    const double r = m->geom_rbound[g];
-    if (c.z() <= -r) continue;  // behind the camera
-    const double d_left = (c.x() - a_left * c.z()) / std::sqrt(1 + a_left * a_left);
-    const double d_right = (a_right * c.z() - c.x()) / std::sqrt(1 + a_right * a_right);
-    const double d_top = (c.y() - b_top * c.z()) / std::sqrt(1 + b_top * b_top);
-    const double d_bottom = (b_bottom * c.z() - c.y()) / std::sqrt(1 + b_bottom * b_bottom);
-    if (d_left > -r && d_right > -r && d_top > -r && d_bottom > -r) return true;
+    if (SphereInView((hand * local).translation(), m->geom_rbound[g], camera)) return true;
   }
   return false;
 }

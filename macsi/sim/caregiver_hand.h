@@ -60,6 +60,10 @@ struct Aabb {
 /// The minimum-jerk time scaling s(tau) for tau in [0, 1] (clamped outside).
 double MinimumJerk(double tau);
 
+/// True if a sphere (centre in the robot frame, radius in m) intersects the view frustum of a
+/// camera (its intrinsics and pose; the image's pixel edges bound the frustum).
+bool SphereInView(const Vec3& centre, double radius, const CameraModel& camera);
+
 struct CaregiverHandConfig {
   /// The hand's rest pose, out of the overhead sensor's view beyond the table's far edge.
   Vec3 rest_position{1.2, 0.0, 0.35};  ///< robot frame, m
@@ -128,6 +132,8 @@ class CaregiverHand {
   /// True if any part of the hand (its geoms' bounding spheres) is inside the camera's view
   /// frustum (intrinsics and pose of the camera model).
   bool InView(const CameraModel& camera) const;
+  /// As InView, for the hand at pose hand.
+  bool InViewAt(const Pose& hand, const CameraModel& camera) const;
 
   // ---- world-side geometry a person sees: object shapes, the robot's body ----
 

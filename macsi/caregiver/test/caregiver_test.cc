@@ -331,6 +331,31 @@ TEST(CaregiverTest, BehavioursAreDeterministicAndTickTheObserver) {
   EXPECT_NEAR(ticks, duration / 0.1, 3);
 }
 
+TEST(CaregiverTest, UnbiasedManipulateHonoursTheRequestedChange) {
+  auto w = TableWorld("cubes", "standing", 0.2);
+  Caregiver cg(*w);
+  TimeObserver none;
+  Rng rng(2);
+  ManipulateRequest flip;
+  flip.change = "flip";
+  const Pose p0 = TruePose(*w, "cubes");
+  const BehaviourOutcome a = cg.Manipulate("cubes", none, rng, flip);
+  EXPECT_TRUE(a.success) << a.Describe();
+  EXPECT_EQ(a.change, "flip");
+  EXPECT_GT(UpChange(p0.linear(), TruePose(*w, "cubes").linear()), 45 * M_PI / 180);
+  ManipulateRequest turn;
+  turn.change = "turn_and_move";
+  const Pose p1 = TruePose(*w, "cubes");
+  const BehaviourOutcome b = cg.Manipulate("cubes", none, rng, turn);
+  EXPECT_TRUE(b.success) << b.Describe();
+  EXPECT_EQ(b.change, "turn_and_move");
+  EXPECT_LT(UpChange(p1.linear(), TruePose(*w, "cubes").linear()), 15 * M_PI / 180);
+  EXPECT_GT((b.place - b.place_before).norm(), cg.config().min_move_m - 0.01);
+  ManipulateRequest bad;
+  bad.change = "juggle";
+  EXPECT_THROW(cg.Manipulate("cubes", none, rng, bad), Error);
+}
+
 TEST(CaregiverTest, StatesTheNamesAndNothingElse) {
   auto w = ShelfWorld({"red_bear", "cubes"});
   Caregiver cg(*w);

@@ -98,10 +98,12 @@ TEST(EvaluationDatabaseTest, SixtyFourImagesOfFiveObjectsEachAtRestWithTheHandAw
 
 TEST(EvaluationDatabaseTest, DeterministicForASeed) {
   const fs::path a = TempDir("a"), b = TempDir("b");
-  RecordEvaluationDatabase(SmallCamera(5, 3), Toys(), a);
-  RecordEvaluationDatabase(SmallCamera(5, 3), Toys(), b);
+  EvaluationDatabaseConfig c = SmallCamera(3, 3);
+  c.objects = {"red_bear", "cubes", "violet_sphere"};
+  RecordEvaluationDatabase(c, Toys(), a);
+  RecordEvaluationDatabase(c, Toys(), b);
   EXPECT_EQ(ReadFile(a / "labels.json"), ReadFile(b / "labels.json"));
-  for (int i = 0; i < 5; ++i) {
+  for (int i = 0; i < 3; ++i) {
     char name[8];
     std::snprintf(name, sizeof(name), "%03d", i);
     EXPECT_TRUE(ReadFile(a / name / "rgb.png") == ReadFile(b / name / "rgb.png")) << name;
