@@ -70,7 +70,7 @@ void Categorizer::Decide(EntityEvidence* ev) const {
       ev->category = EntityCategory::kHumanPart;
       ev->confidence = std::clamp(1.0 - corr, 0.0, 1.0);
     }
-  } else if (ev->still_alone_s >= config_.min_still_s || ev->moved_connected_s > 0) {
+  } else if (ev->still_alone_s >= config_.min_still_s) {
     ev->category = EntityCategory::kObject;
     ev->confidence = std::clamp(ev->still_alone_s / (ev->still_alone_s + ev->self_motion_s + 1e-9), 0.0, 1.0);
   } else {
@@ -89,11 +89,17 @@ void Categorizer::Update(SceneEntities* scene, const Proprioception* propriocept
   if (proprioception) hands = ProjectHands(*proprioception, camera);
   const double v2 = config_.moving_speed_px_s * config_.moving_speed_px_s;
 
-  std::set<int> present;
+  std::set<int> present, moving;
+  for (const SceneEntity& e : scene->entities)
+    if (e.moving) moving.insert(e.id);
   for (SceneEntity& e : scene->entities) {
     present.insert(e.id);
     EntityEvidence& ev = evidence_[e.id];
-    const bool connected = !e.connected_to.empty();
+    // connected = moving together with a partner now (a held connection to a still partner does
+    // not explain this entity's motion)
+    bool connected = false;
+    for (int other : e.connected_to) connected |= moving.count(other) > 0;
+    connected &= e.moving;
     if (connected) ev.last_connected_s = now;
     if (e.visible && !scene->camera_moving) {
       const Vec2 ve = e.moving ? e.image_velocity_px_s : Vec2::Zero();

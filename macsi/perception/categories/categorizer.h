@@ -10,7 +10,8 @@
 ///   and the mutual information between "the entity moves" and "the hand moves".
 /// An entity that moved on its own and whose motion follows a hand is a robot part; one that moved
 /// on its own without following the robot is a human part; one that stood still when alone and
-/// moved only while connected to a robot or human part is an object. Connections (r+o, h+o) come
+/// moved only while connected to a robot or human part is an object. "Connected" here means moving
+/// in one group with a partner that moves too. Connections (r+o, h+o) come
 /// from the tracker: entities moving together and touching.
 
 #include <map>

@@ -30,13 +30,12 @@ double IoU(const cv::Mat& full, const cv::Rect& box, const cv::Mat& crop) {
 EntityTracker::EntityTracker(const EntityTrackerConfig& config, const AppearanceReidentifier* appearance)
     : config_(config), appearance_(appearance) {}
 
-EntityTracker::Entity& EntityTracker::NewEntity(const TrackingContext& ctx) {
+EntityTracker::Entity& EntityTracker::NewEntity() {
   Entity e;
   e.id = next_id_++;
   e.first_frame = frame_;
   auto [it, inserted] = entities_.emplace(e.id, std::move(e));
   MACSI_CHECK(inserted);
-  (void)ctx;
   return it->second;
 }
 
@@ -221,11 +220,41 @@ void EntityTracker::UpdateFromMotion(const TrackingContext& ctx, std::vector<Fea
       }
       id = FindByPosition(ctx, centre, c3, hull_mask, false);
     }
-    if (id == 0) id = NewEntity(ctx).id;
+    if (id == 0) id = NewEntity().id;
     parts[c].push_back(id);
     if (split_from[c])
       for (int i : cl.tracks)
         if (ts[i].owner == split_from[c]) ts[i].owner = id;
+  }
+  // a young entity, never seen standing, moving in one group with an older one is a fragment of
+  // it (a body entering the view in pieces): merged into the older
+  for (size_t c = 0; c < clusters.size(); ++c) {
+    if (parts[c].size() < 2) continue;
+    std::sort(parts[c].begin(), parts[c].end(), [&](int a, int b) {
+      return entities_.at(a).first_frame < entities_.at(b).first_frame;
+    });
+    const int oldest = parts[c][0];
+    for (size_t k = 1; k < parts[c].size();) {
+      const int id = parts[c][k];
+      const Entity& e = entities_.at(id);
+      if (e.seen_static || frame_ - e.first_frame >= config_.fragment_merge_frames) {
+        ++k;
+        continue;
+      }
+      for (FeatureTrack& t : ts)
+        if (t.owner == id) t.owner = oldest;
+      for (auto& p : parts) {
+        std::replace(p.begin(), p.end(), id, oldest);
+        std::sort(p.begin(), p.end());
+        p.erase(std::unique(p.begin(), p.end()), p.end());
+      }
+      for (auto& [other_id, other] : entities_) other.connected.erase(id);
+      entities_.erase(id);
+      k = 1;  // parts[c] changed
+      std::sort(parts[c].begin(), parts[c].end(), [&](int a, int b) {
+        return entities_.at(a).first_frame < entities_.at(b).first_frame;
+      });
+    }
   }
   for (size_t c = 0; c < clusters.size(); ++c) {
     const MotionCluster& cl = clusters[c];
@@ -345,16 +374,31 @@ void EntityTracker::UpdateFromMotion(const TrackingContext& ctx, std::vector<Fea
       for (int u = 0; u < m.cols; ++u) o[u] = keep[l[u]];
     }
     cv::Mat full = cv::Mat::zeros(size, CV_8U);
-    if (cv::countNonZero(m) > 0) {
-      m.copyTo(full(roi));
-    } else if (pts.size() >= 3) {
+    Entity& e = entities_.at(id);
+    const int area = cv::countNonZero(m);
+    if (area > 0) m.copyTo(full(roi));
+    if (area < 0.5 * e.area_px && !e.mask.empty()) {
+      // the moving region lost most of the entity (it slows down, another mover claims its
+      // pixels): its last mask, carried along by its features' motion, fills in
+      cv::Point2f shift(0, 0);
+      int n_shift = 0;
+      for (const FeatureTrack& t : ts)
+        if (t.owner == id && t.history.size() >= 2) {
+          shift += t.history.back() - t.history[t.history.size() - 2];
+          ++n_shift;
+        }
+      if (n_shift) shift *= 1.f / n_shift;
+      const cv::Rect moved = e.box + cv::Point(cvRound(shift.x), cvRound(shift.y));
+      const cv::Rect r = moved & cv::Rect(0, 0, size.width, size.height);
+      if (r.area() > 0) full(r) |= e.mask(r - moved.tl());
+    } else if (area == 0 && pts.size() >= 3) {
       // no usable region: the features' hull stands in
       std::vector<cv::Point> hull;
       cv::convexHull(pts, hull);
       cv::fillConvexPoly(full, hull, cv::Scalar(255));
       cv::dilate(full(roi), full(roi), cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
     }
-    SetMask(&entities_.at(id), full, ctx);
+    SetMask(&e, full, ctx);
   }
 }
 
@@ -399,7 +443,7 @@ void EntityTracker::UpdateFromStatic(const TrackingContext& ctx, std::vector<Fea
       id = FindByPosition(ctx, c, s.centroid_camera, s.mask, false);
       if (id != 0 && matched.count(id)) id = 0;
     }
-    if (id == 0) id = NewEntity(ctx).id;
+    if (id == 0) id = NewEntity().id;
     matched.insert(id);
     Entity& e = entities_.at(id);
     SetMask(&e, s.mask, ctx);

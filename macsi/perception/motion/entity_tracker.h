@@ -36,7 +36,10 @@ struct EntityTrackerConfig {
   /// difference, px/frame, plus the relative share of its speed), is more of that entity.
   double join_velocity_tolerance_px = 1.5;
   double join_velocity_tolerance_rel = 0.3;
-  int disown_frames = 3;            ///< features disagreeing this long with their owner are released
+  int disown_frames = 3;
+  /// An entity younger than this, never seen standing still, that moves in one group with an
+  /// older entity is a fragment of it and is merged into it.
+  int fragment_merge_frames = 15;            ///< features disagreeing this long with their owner are released
   int max_unseen_frames = 20;       ///< an entity only ever seen moving is forgotten after this
   int max_unseen_static_frames = 300;  ///< an entity seen standing still is remembered this long
   double reid_distance_px = 45;     ///< re-identification radius around the predicted position
@@ -62,6 +65,7 @@ struct EntityTrackerConfig {
     a->Visit("join_velocity_tolerance_px", &join_velocity_tolerance_px);
     a->Visit("join_velocity_tolerance_rel", &join_velocity_tolerance_rel);
     a->Visit("disown_frames", &disown_frames);
+    a->Visit("fragment_merge_frames", &fragment_merge_frames);
     a->Visit("max_unseen_frames", &max_unseen_frames);
     a->Visit("max_unseen_static_frames", &max_unseen_static_frames);
     a->Visit("reid_distance_px", &reid_distance_px);
@@ -138,7 +142,7 @@ class EntityTracker {
     std::map<int, int> connected;  // other id -> frames the connection still holds
   };
 
-  Entity& NewEntity(const TrackingContext& ctx);
+  Entity& NewEntity();
   int FindByPosition(const TrackingContext& ctx, const Vec2& centroid_px,
                      const std::optional<Vec3>& centroid_camera, const cv::Mat& full_mask,
                      bool moving_only) const;

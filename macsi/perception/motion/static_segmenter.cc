@@ -109,7 +109,7 @@ void GrowLabels(cv::Mat* labels, const cv::Mat& foreground, const cv::Mat& depth
 // segments whose growths meet inside a hole, coming from similar depths on both sides, are one
 // surface broken by the hole (a dark or shiny face the sensor missed): they are merged.
 void GrowIntoHoles(cv::Mat* labels, const cv::Mat& depth, const cv::Mat& bgr, const cv::Mat& region,
-                   const cv::Mat& table_px, int max_px, double colour_step, double colour_range,
+                   int max_px, double colour_step, double colour_range,
                    double jump_m, double jump_rel) {
   if (max_px <= 0) return;
   const int w = labels->cols, h = labels->rows;
@@ -138,7 +138,6 @@ void GrowIntoHoles(cv::Mat* labels, const cv::Mat& depth, const cv::Mat& bgr, co
   sweep(h, w, [w](int o, int i) { return cv::Point(w - 1 - i, o); });
   sweep(w, h, [](int o, int i) { return cv::Point(o, i); });
   sweep(w, h, [h](int o, int i) { return cv::Point(o, h - 1 - i); });
-  (void)table_px;
   struct Item {
     cv::Point p;
     int dist;
@@ -293,7 +292,7 @@ std::vector<StaticSegment> SegmentStaticScene(const cv::Mat& bgr, const cv::Mat&
   }
   // boundary pixels and small pieces go back to the adjacent surface of closest depth
   GrowLabels(&labels, above, filled, config.depth_jump_m, config.depth_jump_rel, config.grow_iterations);
-  GrowIntoHoles(&labels, filled, bgr, region, table_px, config.hole_grow_px, config.hole_colour_step,
+  GrowIntoHoles(&labels, filled, bgr, region, config.hole_grow_px, config.hole_colour_step,
                 config.hole_colour_range, config.depth_jump_m, config.depth_jump_rel);
   int num_labels = next - 1;
 

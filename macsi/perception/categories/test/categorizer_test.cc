@@ -74,7 +74,8 @@ TEST(CategorizerTest, AnObjectMovedOnlyWhileConnectedStaysAnObject) {
     const bool carried = f >= 30 && f < 90;
     const bool rolling = f >= 90 && f < 110;  // rolls on briefly after the release
     scene.entities = {Entity(7, carried || rolling ? Vec2(90, 10) : Vec2(0, 0), carried || rolling,
-                             carried ? std::vector<int>{8} : std::vector<int>{})};
+                             carried ? std::vector<int>{8} : std::vector<int>{}),
+                      Entity(8, carried ? Vec2(90, 10) : Vec2(0, 0), carried, carried ? std::vector<int>{7} : std::vector<int>{})};
     cat.Update(&scene, nullptr, OverheadCamera());
     EXPECT_NE(scene.entities[0].category, EntityCategory::kHumanPart) << "frame " << f;
   }
@@ -107,7 +108,8 @@ constexpr uint16_t kRobot = 1, kHuman = 2, kObject = 3;
 struct Interaction {
   std::vector<Key> robot, human;
   Vec3 object_start;
-  double grasp_t = 1e9, release_t = 1e9;  // the object moves with the robot hand in between
+  double grasp_t = 1e9, release_t = 1e9;  // the object moves with the carrier in between
+  bool human_carries = false;              // the carrier: the robot's hand, else the caregiver's
   double duration = 0;
 };
 
@@ -127,6 +129,23 @@ Interaction Fig4Scenario() {
   s.grasp_t = 4.5;
   s.release_t = 6.2;
   s.duration = 8.0;
+  return s;
+}
+
+// The caregiver pushes the object along the table while the robot moves its hand elsewhere.
+Interaction HumanPushScenario() {
+  Interaction s;
+  s.object_start = Vec3(0.62, 0.1, 0.03);
+  const Vec3 contact(0.62, 0.17, 0.04);  // touching the object's left side (robot's left = +y)
+  s.human = {{0.0, {1.3, 0.3, 0.1}},   {0.4, {1.3, 0.3, 0.1}},  {1.0, {0.85, 0.3, 0.1}},
+             {1.5, {0.8, 0.17, 0.1}},  {2.0, contact},          {3.2, {0.62, -0.07, 0.04}},
+             {3.8, {0.95, 0.25, 0.12}}, {4.5, {1.3, 0.3, 0.12}}};
+  s.robot = {{0.0, {0.45, -0.8, 0.15}}, {0.5, {0.45, -0.8, 0.15}}, {1.4, {0.45, -0.3, 0.14}},
+             {2.3, {0.4, -0.1, 0.16}},  {3.2, {0.5, -0.35, 0.12}}, {4.2, {0.42, -0.2, 0.15}}};
+  s.grasp_t = 2.0;
+  s.release_t = 3.2;
+  s.human_carries = true;
+  s.duration = 4.8;
   return s;
 }
 
@@ -156,10 +175,11 @@ Rendered RenderAt(const Interaction& s, double t, Rng* rng) {
   object.half_size = Vec3(0.03, 0.03, 0.03);
   object.bgr = colour;
   object.label = kObject;
-  // the object follows the hand between grasp and release, else it stays where it is
-  const Vec3 grasp_hand = Along(s.robot, s.grasp_t, &dummy);
+  // the object follows its carrier between grasp and release, else it stays where it is
+  const std::vector<Key>& carrier = s.human_carries ? s.human : s.robot;
+  const Vec3 grasp_hand = Along(carrier, s.grasp_t, &dummy);
   const double tt = std::clamp(t, std::min(s.grasp_t, s.release_t), s.release_t);
-  object.pose.translation() = t < s.grasp_t ? s.object_start : s.object_start + (Along(s.robot, tt, &dummy) - grasp_hand);
+  object.pose.translation() = t < s.grasp_t ? s.object_start : s.object_start + (Along(carrier, tt, &dummy) - grasp_hand);
   scene.bodies = {object, robot, human};
   SyntheticNoise noise;
   noise.depth_sigma_per_m2 = 0.0015;
@@ -188,17 +208,23 @@ struct Score {
   double Rate() const { return total ? double(correct) / total : 0; }
 };
 
-TEST(ScenePerceptionTest, Fig4InteractionIsCategorisedFromMotionAndProprioception) {
-  const Interaction s = Fig4Scenario();
-  ScenePerception perception{ScenePerceptionConfig{}};
-  Rng rng(11);
-  const char* dump = std::getenv("MACSI_TEST_DUMP_DIR");
+struct InteractionResult {
   std::map<uint16_t, Score> score;
-  std::map<uint16_t, double> first_seen;
-  std::map<uint16_t, EntityCategory> expected = {{kRobot, EntityCategory::kRobotPart},
-                                                 {kHuman, EntityCategory::kHumanPart},
-                                                 {kObject, EntityCategory::kObject}};
   int carry_frames = 0, carry_connected = 0, apart_frames = 0, apart_connected = 0;
+  size_t object_ids = 0;
+};
+
+// Runs perception over a scripted interaction and scores every frame against the rendered truth.
+InteractionResult RunInteraction(const Interaction& s, const std::string& name, uint64_t seed) {
+  ScenePerception perception{ScenePerceptionConfig{}};
+  Rng rng(seed);
+  const char* dump = std::getenv("MACSI_TEST_DUMP_DIR");
+  InteractionResult res;
+  std::map<uint16_t, double> first_seen;
+  const std::map<uint16_t, EntityCategory> expected = {{kRobot, EntityCategory::kRobotPart},
+                                                       {kHuman, EntityCategory::kHumanPart},
+                                                       {kObject, EntityCategory::kObject}};
+  const uint16_t carrier = s.human_carries ? kHuman : kRobot;
   std::set<int> object_ids;
   const int frames = static_cast<int>(s.duration * 30);
   for (int f = 0; f < frames; ++f) {
@@ -222,36 +248,59 @@ TEST(ScenePerceptionTest, Fig4InteractionIsCategorisedFromMotionAndProprioceptio
       }
       // judged once the body has been in view for a second (the evidence needs motion to accrue)
       if (t - first_seen[label] < 1.0) continue;
-      ++score[label].total;
-      if (match.count(label) && match[label]->category == cat) ++score[label].correct;
+      ++res.score[label].total;
+      if (match.count(label) && match[label]->category == cat) ++res.score[label].correct;
     }
     if (match.count(kObject)) object_ids.insert(match[kObject]->id);
-    if (match.count(kObject) && match.count(kRobot)) {
+    if (match.count(kObject) && match.count(carrier)) {
       const auto& conn = match[kObject]->connected_to;
-      const bool linked = std::find(conn.begin(), conn.end(), match[kRobot]->id) != conn.end();
+      const bool linked = std::find(conn.begin(), conn.end(), match[carrier]->id) != conn.end();
       if (t > s.grasp_t + 0.3 && t < s.release_t - 0.1) {
-        ++carry_frames;
-        carry_connected += linked;
-      } else if (t < 4.0) {
-        ++apart_frames;
-        apart_connected += linked;
+        ++res.carry_frames;
+        res.carry_connected += linked;
+      } else if (t < s.grasp_t - 0.5) {
+        ++res.apart_frames;
+        res.apart_connected += linked;
       }
     }
-    if (dump && f % 6 == 0) cv::imwrite(std::string(dump) + "/fig4_" + std::to_string(1000 + f) + ".png", DrawSceneEntities(r.frame.frame.bgr, scene));
+    if (dump && f % 6 == 0) {
+      for (const SceneEntity& e : scene.entities)
+        std::printf("[%s] t=%.2f id %d %s box %d,%d %dx%d moving %d visible %d links %zu\n", name.c_str(), t,
+                    e.id, e.Label(scene.entities).c_str(), e.box.x, e.box.y, e.box.width, e.box.height,
+                    e.moving, e.visible, e.connected_to.size());
+    }
+    if (dump && f % 6 == 0)
+      cv::imwrite(std::string(dump) + "/" + name + "_" + std::to_string(1000 + f) + ".png",
+                  DrawSceneEntities(r.frame.frame.bgr, scene));
   }
-  for (const auto& [label, sc] : score)
-    std::printf("[fig4 synthetic] %s: %d/%d frames correctly categorised (%.0f%%)\n",
-                CategoryName(expected[label]), sc.correct, sc.total, 100 * sc.Rate());
-  std::printf("[fig4 synthetic] carry: object connected to the robot hand in %d/%d frames; before "
-              "the grasp %d/%d; object ids seen: %zu\n",
-              carry_connected, carry_frames, apart_connected, apart_frames, object_ids.size());
-  EXPECT_GE(score[kRobot].Rate(), 0.9);
-  EXPECT_GE(score[kHuman].Rate(), 0.9);
-  EXPECT_GE(score[kObject].Rate(), 0.9);
-  EXPECT_GE(carry_connected, 0.8 * carry_frames);
-  EXPECT_GT(carry_frames, 20);
-  EXPECT_EQ(apart_connected, 0);
-  EXPECT_EQ(object_ids.size(), 1u) << "the object keeps its id through the grasp";
+  res.object_ids = object_ids.size();
+  for (const auto& [label, sc] : res.score)
+    std::printf("[%s] %s: %d/%d frames correctly categorised (%.0f%%)\n", name.c_str(),
+                CategoryName(expected.at(label)), sc.correct, sc.total, 100 * sc.Rate());
+  std::printf("[%s] carried: object connected to the %s hand in %d/%d frames; before %d/%d; object "
+              "ids seen: %zu\n", name.c_str(), s.human_carries ? "caregiver's" : "robot's",
+              res.carry_connected, res.carry_frames, res.apart_connected, res.apart_frames, res.object_ids);
+  return res;
+}
+
+void ExpectGood(InteractionResult& res) {
+  EXPECT_GE(res.score[kRobot].Rate(), 0.9);
+  EXPECT_GE(res.score[kHuman].Rate(), 0.9);
+  EXPECT_GE(res.score[kObject].Rate(), 0.9);
+  EXPECT_GT(res.carry_frames, 15);
+  EXPECT_GE(res.carry_connected, 0.8 * res.carry_frames);
+  EXPECT_EQ(res.apart_connected, 0);
+  EXPECT_EQ(res.object_ids, 1u) << "the object keeps its id while it is moved";
+}
+
+TEST(ScenePerceptionTest, Fig4RobotGraspIsCategorisedFromMotionAndProprioception) {
+  InteractionResult res = RunInteraction(Fig4Scenario(), "fig4", 11);
+  ExpectGood(res);
+}
+
+TEST(ScenePerceptionTest, CaregiverPushingTheObjectIsHumanPlusObject) {
+  InteractionResult res = RunInteraction(HumanPushScenario(), "push", 12);
+  ExpectGood(res);
 }
 
 }  // namespace

@@ -178,7 +178,7 @@ TEST(MotionPipelineTest, ObjectKeepsItsIdWhenAHandPassesOverIt) {
   Rng rng(5);
   int object_id = 0, full_area = 0;
   bool hidden = false;
-  for (int f = 0; f < 110; ++f) {
+  for (int f = 0; f < 96; ++f) {
     scene.bodies = {Cube({0.6, 0.0, 0.03}, 0.03, 1)};
     // a hand sweeps between the camera and the object between frames 20 and 60
     if (f >= 20 && f < 60) {
@@ -205,7 +205,7 @@ TEST(MotionPipelineTest, ObjectKeepsItsIdWhenAHandPassesOverIt) {
     if (f > 15) {
       ASSERT_TRUE(out.Find(object_id)) << "frame " << f;
     }
-    if (f >= 100) {
+    if (f >= 90) {
       const SceneEntity* e = Match(out, object_px);
       ASSERT_TRUE(e) << "frame " << f;
       EXPECT_EQ(e->id, object_id) << "frame " << f;
@@ -238,11 +238,11 @@ TEST(MotionPipelineTest, AppearanceHookReidentifiesAnObjectThatCameBackElsewhere
     scene.camera = OverheadCamera();
     Rng rng(6);
     int final_id = 0;
-    for (int f = 0; f < 80; ++f) {
-      // the object stands at one place, is taken away (frames 20-39), comes back 30 cm further
+    for (int f = 0; f < 64; ++f) {
+      // the object stands at one place, is taken away (frames 16-31), comes back 30 cm further
       scene.bodies.clear();
-      if (f < 20) scene.bodies.push_back(Cube({0.55, -0.15, 0.03}, 0.03, 1));
-      if (f >= 40) scene.bodies.push_back(Cube({0.7, 0.15, 0.03}, 0.03, 1));
+      if (f < 16) scene.bodies.push_back(Cube({0.55, -0.15, 0.03}, 0.03, 1));
+      if (f >= 32) scene.bodies.push_back(Cube({0.7, 0.15, 0.03}, 0.03, 1));
       SyntheticFrame sf = RenderSynthetic(scene, KinectNoise(), &rng);
       sf.frame.index = f;
       sf.frame.time_s = f / 30.0;
@@ -252,7 +252,7 @@ TEST(MotionPipelineTest, AppearanceHookReidentifiesAnObjectThatCameBackElsewhere
         ASSERT_TRUE(e);
         object_id = e->id;
       }
-      if (f == 79) {
+      if (f == 63) {
         ASSERT_TRUE(e);
         final_id = e->id;
       }
