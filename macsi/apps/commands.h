@@ -8,6 +8,7 @@
 namespace macsi::apps {
 
 // Subcommands (one line each).
+void AddExperimentCommand(CLI::App& app);
 void AddCatalogueCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 void AddObjectsCommand(CLI::App& app);

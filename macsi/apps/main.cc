@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(log_level)); });
 
   // Subcommands, one line each.
+  macsi::apps::AddExperimentCommand(app);
   macsi::apps::AddCatalogueCommand(app);
   macsi::apps::AddRenderCommand(app);
   macsi::apps::AddObjectsCommand(app);

@@ -5,20 +5,29 @@
 #   macsi_experiments_loop        the experiment loops, wiring the modules in-process
 macsi_cc_library(
   NAME experiments
-  HDRS progress.h parallel.h
-  SRCS progress.cc parallel.cc
-  DEPS macsi::common
+  HDRS progress.h parallel.h run_files.h still_scene.h
+  SRCS progress.cc parallel.cc run_files.cc still_scene.cc
+  DEPS macsi::common macsi::perception_motion macsi::perception_appearance
 )
+target_compile_definitions(macsi_experiments PRIVATE MACSI_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")
 
 macsi_cc_library(
   NAME experiments_evaluation
-  HDRS evaluation/metrics.h
-  SRCS evaluation/metrics.cc
-  DEPS macsi::common
+  HDRS evaluation/metrics.h evaluation/evaluation_set.h
+  SRCS evaluation/metrics.cc evaluation/evaluation_set.cc
+  DEPS macsi::experiments
 )
 
 macsi_cc_test(
   NAME experiments_test
   SRCS test/metrics_test.cc
   DEPS macsi::experiments macsi::experiments_evaluation
+)
+
+macsi_cc_library(
+  NAME experiments_loop
+  HDRS curiosity_experiment.h design.h
+  SRCS curiosity_experiment.cc design.cc
+  DEPS macsi::experiments macsi::sim macsi::body_mujoco macsi::action
+       macsi::caregiver macsi::perception_motion macsi::perception_appearance macsi::curiosity macsi::memory
 )

@@ -1,0 +1,407 @@
+#include "macsi/experiments/curiosity_experiment.h"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <spdlog/spdlog.h>
+
+#include "macsi/common/error.h"
+#include "macsi/common/file_io.h"
+#include "macsi/common/time_observer.h"
+#include "macsi/common/yaml_reader.h"
+#include "macsi/curiosity/competence.h"
+#include "macsi/curiosity/learner.h"
+#include "macsi/experiments/progress.h"
+#include "macsi/experiments/run_files.h"
+#include "macsi/memory/episodic_memory.h"
+#include "macsi/perception/appearance/appearance_model.h"
+#include "macsi/sim/world.h"
+
+namespace macsi::experiments {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// ---- configuration ----
+
+std::vector<curiosity::StrategySpec> CuriosityExperimentConfig::DefaultStrategies() {
+  std::vector<curiosity::StrategySpec> s = curiosity::DefaultStrategies();
+  for (curiosity::StrategySpec& spec : s) {
+    if (spec.name == "push") {
+      spec.parameters.discrete.push_back({"side", {"left", "right"}});
+      spec.parameters.continuous.push_back({"stroke", 0.04, 0.12});
+    } else if (spec.name == "take_lift_throw") {
+      spec.parameters.continuous.push_back({"drop_height", 0.06, 0.2});
+    } else if (spec.name == "ask_human") {
+      spec.parameters.discrete.push_back({"request", {"show", "manipulate"}});
+    }
+  }
+  return s;
+}
+
+void CuriosityExperimentConfig::Validate() const {
+  if (strategy != "sgim" && strategy != "random")
+    Fail("experiment config: strategy must be sgim or random, not '", strategy, "'");
+  caregiver::ParseTeacherProfile(teacher);
+  if (objects.empty()) Fail("experiment config: no objects");
+  if (steps < 1) Fail("experiment config: steps must be >= 1");
+  if (eval_every < 1) Fail("experiment config: eval_every must be >= 1");
+  if (evaldb_images < static_cast<int>(objects.size()))
+    Fail("experiment config: evaldb_images must be at least the number of objects");
+  for (const auto& name : {"push", "take_lift_throw", "ask_human"}) {
+    bool found = false;
+    for (const auto& s : curiosity.strategies) found = found || s.name == name;
+    if (!found) Fail("experiment config: curiosity strategies must include '", name, "'");
+  }
+  curiosity.Validate("experiment config: curiosity");
+  caregiver.Validate();
+}
+
+namespace {
+
+CuriosityExperimentConfig WithDefaults() {
+  CuriosityExperimentConfig c;
+  c.curiosity.strategies = CuriosityExperimentConfig::DefaultStrategies();
+  return c;
+}
+
+}  // namespace
+
+CuriosityExperimentConfig ReadCuriosityExperimentConfig(const fs::path& path) {
+  CuriosityExperimentConfig c = WithDefaults();
+  YamlReader r(LoadYamlFile(path), path.string());
+  r.Read("strategy", &c.strategy);
+  r.Read("teacher", &c.teacher);
+  r.Read("objects", &c.objects);
+  r.Read("steps", &c.steps);
+  r.Read("seed", &c.seed);
+  r.Read("eval_every", &c.eval_every);
+  r.Read("evaldb", &c.evaldb);
+  r.Read("evaldb_seed", &c.evaldb_seed);
+  r.Read("evaldb_images", &c.evaldb_images);
+  r.Read("settle_s", &c.settle_s);
+  if (r.Has("curiosity")) {
+    YamlReader sub = r.Child("curiosity");
+    c.curiosity.Read(sub);
+  }
+  if (r.Has("caregiver")) {
+    YamlReader sub = r.Child("caregiver");
+    c.caregiver.Read(sub);
+  }
+  if (r.Has("action")) {
+    YamlReader sub = r.Child("action");
+    c.action.Read(sub);
+  }
+  if (r.Has("appearance")) {
+    YamlReader sub = r.Child("appearance");
+    c.appearance = appearance::ReadAppearanceConfig(sub);
+  }
+  r.Finish();
+  return c;
+}
+
+json ToJson(const CuriosityExperimentConfig& c) {
+  json j;
+  j["strategy"] = c.strategy;
+  j["teacher"] = c.teacher;
+  j["objects"] = c.objects;
+  j["steps"] = c.steps;
+  j["seed"] = c.seed;
+  j["eval_every"] = c.eval_every;
+  j["evaldb"] = c.evaldb;
+  j["evaldb_seed"] = c.evaldb_seed;
+  j["evaldb_images"] = c.evaldb_images;
+  j["settle_s"] = c.settle_s;
+  j["reach_box"] = {c.reach_x_min, c.reach_x_max, c.reach_y_min, c.reach_y_max};
+  j["curiosity"] = curiosity::ToJson(c.curiosity);
+  j["appearance"] = appearance::AppearanceConfigToYaml(c.appearance);
+  return j;
+}
+
+// ---- the run ----
+
+namespace {
+
+const char* ActorOf(const std::string& strategy) { return strategy == "ask_human" ? "human" : "robot"; }
+
+std::vector<curiosity::RankedLabel> Ranked(const appearance::Recognition& rec) {
+  std::vector<curiosity::RankedLabel> out;
+  if (rec.unknown) return out;
+  for (size_t i = 0; i < rec.views.size() && i < 2; ++i)
+    out.push_back({rec.views[i].label, rec.views[i].likelihood, rec.views[i].label_views});
+  return out;
+}
+
+json RecognitionJson(const appearance::Recognition& rec) {
+  json a = json::array();
+  if (rec.unknown) return a;
+  for (size_t i = 0; i < rec.views.size() && i < 3; ++i)
+    a.push_back({{"label", rec.views[i].label}, {"likelihood", rec.views[i].likelihood},
+                 {"views", rec.views[i].label_views}, {"view", rec.views[i].view}});
+  return a;
+}
+
+// Everything a resumed run needs besides the model files: the log so far and the loop's own
+// variables.
+struct LoopState {
+  int next_step = 1;      // the step to run next (1-based)
+  std::string table_object;  // what the robot asked the caregiver to put on the table
+  json steps = json::array();
+  json evaluations = json::array();
+  double wall_s = 0;      // wall time spent before this process (resumed runs)
+  std::string caregiver_rng, loop_rng;
+  json memory = json::object();
+};
+
+json MemoryToJson(const memory::Snapshot& s) {
+  json ents = json::array();
+  for (const auto& e : s.entities)
+    ents.push_back({{"id", e.id}, {"category", memory::CategoryName(e.category)}, {"label", e.label},
+                    {"position", {e.position.x(), e.position.y(), e.position.z()}}, {"last_seen_s", e.last_seen_s},
+                    {"on_table", e.on_table}, {"views", e.view_ids}});
+  return {{"entities", ents}, {"task", s.current_task}, {"people", s.people_present}, {"step", s.step}};
+}
+
+void MemoryFromJson(const json& j, memory::EpisodicMemory& m) {
+  if (j.empty()) return;
+  for (const auto& e : j.at("entities")) {
+    memory::EntityRecord r;
+    r.id = e.at("id").get<int64_t>();
+    r.category = memory::CategoryFromName(e.at("category").get<std::string>());
+    r.label = e.at("label").get<std::string>();
+    const auto& p = e.at("position");
+    r.position = Vec3(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+    r.last_seen_s = e.at("last_seen_s").get<double>();
+    r.on_table = e.at("on_table").get<bool>();
+    r.view_ids = e.at("views").get<std::vector<int64_t>>();
+    m.Upsert(r);
+  }
+  m.SetTask(j.at("task").get<std::string>());
+  m.SetPeoplePresent(j.at("people").get<std::vector<std::string>>());
+  m.SetStep(j.at("step").get<int64_t>());
+}
+
+json LoopStateToJson(const LoopState& s) {
+  return {{"next_step", s.next_step}, {"table_object", s.table_object}, {"steps", s.steps},
+          {"evaluations", s.evaluations}, {"wall_s", s.wall_s}, {"caregiver_rng", s.caregiver_rng},
+          {"loop_rng", s.loop_rng}, {"memory", s.memory}};
+}
+
+LoopState LoopStateFromJson(const json& j) {
+  LoopState s;
+  s.next_step = j.at("next_step").get<int>();
+  s.table_object = j.at("table_object").get<std::string>();
+  s.steps = j.at("steps");
+  s.evaluations = j.at("evaluations");
+  s.wall_s = j.at("wall_s").get<double>();
+  s.caregiver_rng = j.at("caregiver_rng").get<std::string>();
+  s.loop_rng = j.at("loop_rng").get<std::string>();
+  s.memory = j.at("memory");
+  return s;
+}
+
+bool InBox(const Vec3& p, const CuriosityExperimentConfig& c) {
+  return p.x() >= c.reach_x_min && p.x() <= c.reach_x_max && p.y() >= c.reach_y_min && p.y() <= c.reach_y_max;
+}
+
+}  // namespace
+
+std::vector<Vec3> HomeHandPositions(const body::MujocoBodyConfig& config) {
+  const sim::ObjectCatalogue catalogue = sim::LoadDefaultCatalogue();
+  auto world = sim::World::Create(sim::SceneSpec{}, catalogue);
+  body::MujocoBody body(*world, config);
+  const Proprioception p = body.Sense();
+  return {p.hand(Arm::kLeft).pose.translation(), p.hand(Arm::kRight).pose.translation()};
+}
+
+json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const CuriosityRunOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  CuriosityExperimentConfig config = config_in;
+  config.curiosity.selection =
+      config.strategy == "random" ? curiosity::SelectionRule::kRandom : curiosity::SelectionRule::kSgimActs;
+  config.caregiver.teacher = caregiver::ParseTeacherProfile(config.teacher);
+  config.Validate();
+  const fs::path out = options.out;
+  EnsureDirectory(out);
+  RunFiles files(out);
+  if (!options.resume && files.HasState())
+    Fail("run folder ", out.string(), " holds a run already: give --resume to continue it, or another --out");
+
+  if (!options.evaluator) Fail("curiosity experiment: no evaluator given");
+  const sim::ObjectCatalogue catalogue = sim::LoadDefaultCatalogue();
+  // the world: every object starts on the caregiver's shelf
+  sim::SceneSpec scene;
+  scene.seed = config.seed;
+  for (const auto& id : config.objects) scene.objects.push_back({id, std::nullopt, 0.0, ""});
+  auto world = sim::World::Create(scene, catalogue);
+
+  appearance::AppearanceModel model(config.appearance);
+  curiosity::CuriosityLearner learner(config.curiosity, config.objects, Rng::Stream(config.seed, "curiosity"));
+  memory::EpisodicMemory memory;
+  LoopState state;
+  Rng caregiver_rng = Rng::Stream(config.seed, "caregiver");
+  std::string caregiver_state;
+
+  if (options.resume && files.HasState()) {
+    const RunFiles::State saved = files.LoadState();
+    world->RestoreState(saved.world);
+    model = appearance::AppearanceModel::Deserialize(saved.appearance, (out / "state").string());
+    learner.StateFromJson(saved.curiosity);
+    state = LoopStateFromJson(saved.loop);
+    caregiver_state = saved.caregiver;
+    caregiver_rng.SetState(state.caregiver_rng);
+    MemoryFromJson(state.memory, memory);
+    spdlog::info("resuming {} at step {} of {}", out.string(), state.next_step, config.steps);
+  }
+
+  // what the robot knows of its own body at rest: its hands' home positions
+  std::vector<Vec3> home_hands;
+  {
+    body::MujocoBody body(*world, config.body);
+    const Proprioception p = body.Sense();
+    home_hands = {p.hand(Arm::kLeft).pose.translation(), p.hand(Arm::kRight).pose.translation()};
+  }
+  memory.SetPeoplePresent({"caregiver"});
+
+  auto evaluate = [&](int step) {
+    json e = options.evaluator(model);
+    e["step"] = step;
+    state.evaluations.push_back(e);
+  };
+  if (state.evaluations.empty()) evaluate(0);
+
+  Progress progress("steps", config.steps, options.progress);
+  progress.Update(state.next_step - 1);
+  for (int step = state.next_step; step <= config.steps; ++step) {
+    // the modules acting in the world are attached afresh at every step boundary, so that a
+    // resumed run continues exactly as an uninterrupted one
+    body::MujocoBody body(*world, config.body);
+    action::ActionExecutor robot(body, config.action);
+    caregiver::Caregiver human(*world, config.caregiver);
+    if (!caregiver_state.empty()) human.RestoreState(caregiver_state);
+    TimeObserver observer;  // perception runs at the still moments (pre and post)
+
+    const curiosity::Choice choice = learner.Choose();
+    const std::string label = learner.task_name(choice.task);
+    const std::string strategy = learner.strategy_name(choice.strategy);
+    const std::string name = world->object_spec(label).name;
+    json rec = {{"step", step}, {"object", label}, {"strategy", strategy}, {"actor", ActorOf(strategy)},
+                {"mode", curiosity::ChoiceModeName(choice.mode)}, {"parameters", curiosity::ToJson(choice.parameters)},
+                {"interest", learner.InterestMapJson()}};
+    memory.SetTask(strategy + " " + label);
+    memory.SetStep(step);
+
+    // the object must be on the table and within reach: ask the caregiver for it
+    auto look = [&]() {
+      const RgbdFrame frame = world->Render(sim::kOverheadCamera);
+      const Proprioception p = body.Sense();
+      return std::pair(frame, ObserveStillScene(frame, &p, home_hands, config.still));
+    };
+    auto save = [&](const char* moment, const RgbdFrame& f, const StillScene& sc) {
+      if (!options.save_frames) return;
+      char name[64];
+      std::snprintf(name, sizeof(name), "step_%03d_%s.png", step, moment);
+      EnsureDirectory(out / "frames");
+      cv::imwrite((out / "frames" / name).string(), DrawStillScene(f, sc));
+    };
+    auto [pre_frame, pre] = look();
+    bool need_present = state.table_object != label || !pre.single() || !InBox(pre.single()->centroid_robot, config);
+    if (need_present) {
+      robot.speaker().Say("Please, put the " + name + " on the table", world->time());
+      const caregiver::BehaviourOutcome put = human.Present(label, observer, caregiver_rng);
+      rec["present"] = caregiver::ToJson(put);
+      state.table_object = label;
+      world->StepFor(config.settle_s);
+      std::tie(pre_frame, pre) = look();
+    }
+    save("pre", pre_frame, pre);
+
+    // act
+    json act;
+    if (strategy == "ask_human") {
+      const std::string request = choice.parameters.Discrete("request");
+      robot.speaker().Say("Show me the " + name, world->time());
+      const caregiver::BehaviourOutcome o = request == "show" ? human.Show(label, observer, caregiver_rng)
+                                                              : human.Manipulate(label, observer, caregiver_rng);
+      act = caregiver::ToJson(o);
+    } else if (const ObjectCandidate* target = pre.single()) {
+      action::ActionRequest req;
+      req.label = name;
+      req.target = target->centroid_robot;
+      if (strategy == "push") {
+        req.type = choice.parameters.Discrete("side") == "left" ? "push_left" : "push_right";
+        req.params["stroke"] = choice.parameters.Continuous("stroke");
+      } else {
+        req.type = "throw";
+        req.params["drop_height"] = choice.parameters.Continuous("drop_height");
+      }
+      act = action::ToJson(robot.Execute(req, observer));
+      act["request"] = action::ToJson(req);
+    } else {
+      act = {{"skipped", pre.objects.empty() ? "no object entity at pre" : "several object entities at pre"}};
+    }
+    rec["action"] = act;
+    world->StepFor(config.settle_s);
+
+    // post: recognise first (competence), then learn under the name the robot asked for
+    auto [post_frame, post] = look();
+    save("post", post_frame, post);
+    double gamma = config.curiosity.c1;
+    if (const ObjectCandidate* obj = post.single()) {
+      const appearance::AppearanceInput input = AppearanceInputOf(post_frame, *obj);
+      const appearance::Recognition recognition = model.Recognize(input);
+      const std::vector<curiosity::RankedLabel> ranked = Ranked(recognition);
+      const curiosity::CompetenceResult c = curiosity::Competence(ranked, label, config.curiosity.c1);
+      gamma = c.value;
+      rec["recognition"] = RecognitionJson(recognition);
+      const appearance::LearnOutcome learned = model.Learn(input, label);
+      rec["learned"] = {{"learned", learned.learned}, {"view", learned.view}, {"new_view", learned.new_view}};
+      memory::EntityRecord e = memory.EntityLabelled(label).value_or(memory::EntityRecord{});
+      if (e.id == 0) e.id = static_cast<int64_t>(memory.snapshot().entities.size()) + 1;
+      e.category = memory::Category::kObject;
+      e.label = label;
+      e.position = obj->centroid_robot;
+      e.last_seen_s = world->time();
+      e.on_table = true;
+      if (learned.learned && std::find(e.view_ids.begin(), e.view_ids.end(), learned.view) == e.view_ids.end())
+        e.view_ids.push_back(learned.view);
+      memory.Upsert(e);
+      rec["post_centroid"] = {obj->centroid_robot.x(), obj->centroid_robot.y(), obj->centroid_robot.z()};
+    } else {
+      rec["post_entities"] = post.objects.size();
+      rec["note"] = post.objects.empty() ? "no object entity at post" : "several object entities at post";
+    }
+    rec["competence"] = gamma;
+    learner.Report(choice.task, choice.strategy, gamma);
+    rec["sim_time_s"] = world->time();
+    state.steps.push_back(rec);
+    if (step % config.eval_every == 0 || step == config.steps) evaluate(step);
+
+    // the step boundary: save everything a resumed run needs
+    caregiver_state = human.SaveState();
+    state.next_step = step + 1;
+    state.caregiver_rng = caregiver_rng.State();
+    state.memory = MemoryToJson(memory.snapshot());
+    const double wall = state.wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    json saved_loop = LoopStateToJson(state);
+    saved_loop["wall_s"] = wall;
+    // the modules leave the world before it is saved (their controllers are re-attached at the
+    // next step)
+    files.SaveState({world->SaveState(), model.Serialize(), learner.StateToJson(), caregiver_state, saved_loop});
+    const json& last_eval = state.evaluations.back();
+    files.WriteResults(ToJson(config), state.steps, state.evaluations, wall, config.objects);
+    progress.Update(step, "correct " + std::to_string(last_eval["correct"].get<int>()) + "/" +
+                              std::to_string(last_eval["total"].get<int>()));
+  }
+  progress.Finish();
+  const double wall = state.wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const json summary = files.WriteResults(ToJson(config), state.steps, state.evaluations, wall, config.objects);
+  if (options.plots) files.WritePlots();
+  return summary;
+}
+
+}  // namespace macsi::experiments

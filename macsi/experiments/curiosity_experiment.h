@@ -1,0 +1,87 @@
+#pragma once
+/// Experiment III-B of Ivaldi et al. (2014): a robot learns to recognise objects by choosing, at
+/// each decision step, an object and a strategy (push it, take-lift-throw it, or ask the
+/// caregiver to show or manipulate it) with SGIM-ACTS curiosity or at random, with an unbiased
+/// or a biased teacher, and is evaluated on a database of whole RGB-D images it never learns
+/// from.
+///
+/// The loop is one composition root wiring, in-process: the simulated world, the robot body and
+/// its action executor, the caregiver, still-scene perception, the appearance model, the
+/// curiosity learner and the episodic memory. The only label the robot gets is the name of the
+/// object it asked for. Runs are resumable: the state of every module is saved at each step
+/// boundary, and a resumed run gives the same results as an uninterrupted one.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "macsi/action/executor.h"
+#include "macsi/body/mujoco_body.h"
+#include "macsi/caregiver/caregiver.h"
+#include "macsi/curiosity/curiosity_config.h"
+#include "macsi/experiments/still_scene.h"
+#include "macsi/perception/appearance/appearance_config.h"
+#include "macsi/perception/appearance/appearance_model.h"
+
+namespace macsi::experiments {
+
+struct CuriosityExperimentConfig {
+  std::string strategy = "sgim";  ///< "sgim" (SGIM-ACTS) or "random"
+  std::string teacher = "unbiased";  ///< "unbiased" or "biased"
+  std::vector<std::string> objects = {"gray_dog", "violet_sphere", "red_bear", "yellow_car", "cubes"};
+  int steps = 75;         ///< decision steps (the paper's runs: 59 and 74)
+  uint64_t seed = 1;
+  int eval_every = 5;     ///< steps between two evaluations (and one before the first step)
+  /// The evaluation database folder; empty: <out>/evaldb, recorded when absent (by the
+  /// composition root, see macsi/apps/experiment_command.cc).
+  std::string evaldb;
+  uint64_t evaldb_seed = 7;   ///< seed of the database when it is recorded
+  int evaldb_images = 64;
+  /// Simulated time left for the scene to come to rest after an action, s.
+  double settle_s = 0.5;
+  /// The robot's reach for acting: an object perceived outside this box (robot frame, m) is
+  /// brought back by the caregiver before the robot acts on it.
+  double reach_x_min = 0.22, reach_x_max = 0.48, reach_y_min = -0.24, reach_y_max = 0.24;
+  curiosity::CuriosityConfig curiosity;  ///< selection follows `strategy`
+  appearance::AppearanceConfig appearance;
+  StillSceneConfig still;
+  caregiver::CaregiverConfig caregiver;  ///< the profile follows `teacher`
+  action::ExecutorConfig action;
+  body::MujocoBodyConfig body;
+
+  /// The strategies' parameter spaces used when the config gives none: push side and stroke,
+  /// throw drop height, which change to ask of the caregiver.
+  static std::vector<curiosity::StrategySpec> DefaultStrategies();
+  void Validate() const;
+};
+
+/// Reads a YAML file of the config (every key optional, unknown keys an error).
+CuriosityExperimentConfig ReadCuriosityExperimentConfig(const std::filesystem::path& path);
+nlohmann::json ToJson(const CuriosityExperimentConfig& config);
+
+/// Scores the current model on held-out data the loop never learns from. Supplied by the
+/// composition root from the evaluation code (macsi/experiments/evaluation), never by the loop.
+/// Returns {"correct": int, "total": int, "f_measure": {label: value}, ...}.
+using ModelEvaluator = std::function<nlohmann::json(const appearance::AppearanceModel& model)>;
+
+struct CuriosityRunOptions {
+  std::filesystem::path out;  ///< run folder: result.json, timeline.csv, report.md, state/
+  ModelEvaluator evaluator;   ///< required
+  bool resume = false;        ///< continue the run in `out` from its last completed step
+  bool progress = true;       ///< progress bar on stderr
+  bool plots = true;          ///< write the PNG figures at the end
+  bool save_frames = false;   ///< write the pre/post frames with perception drawn to frames/
+};
+
+/// The robot's hand positions at its rest posture (robot frame), as its body senses them.
+std::vector<Vec3> HomeHandPositions(const body::MujocoBodyConfig& config);
+
+/// Runs (or resumes) one run; returns the summary object of result.json. Throws macsi::Error on
+/// bad input (config, missing or corrupt files).
+nlohmann::json RunCuriosityExperiment(const CuriosityExperimentConfig& config, const CuriosityRunOptions& options);
+
+}  // namespace macsi::experiments

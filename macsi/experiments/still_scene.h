@@ -1,0 +1,67 @@
+#pragma once
+/// The robot's look at the table when the scene is immobile (the paper's pre and post moments):
+/// the table plane and the static proto-objects standing on it (perception/motion), with the
+/// robot's own hands set apart using its proprioception. This is what views are collected from
+/// and what the evaluation images go through.
+
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "macsi/common/proprioception.h"
+#include "macsi/common/rgbd_frame.h"
+#include "macsi/perception/appearance/low_level_features.h"
+#include "macsi/perception/motion/static_segmenter.h"
+#include "macsi/perception/motion/workspace.h"
+
+namespace macsi::experiments {
+
+struct StillSceneConfig {
+  perception::WorkspaceConfig workspace;
+  perception::StaticSegmenterConfig segments;
+  /// Where objects are looked for: segment centroids in this box of the robot frame, metres.
+  /// (x_min keeps the robot's forearms, which enter the view from its side, out.)
+  double x_min = 0.17, x_max = 0.95, y_min = -0.9, y_max = 0.9;
+  /// Segments whose centroid lies this close to one of the robot's hands (proprioception) are
+  /// the robot's own body, metres.
+  double hand_exclusion_m = 0.11;
+  /// Segments smaller than this are noise, pixels.
+  int min_area_px = 150;
+  /// Segments whose masks come this close (pixels) are parts of one object (the segmenter cuts
+  /// toys along their concave creases, e.g. a bear's neck); 0 keeps every segment apart. The
+  /// experiments put one object on the table at a time, so they merge.
+  int merge_gap_px = 4;
+};
+
+/// One object candidate.
+struct ObjectCandidate {
+  cv::Mat mask;            ///< CV_8U, image size, 255 inside
+  cv::Rect box;            ///< pixels
+  int area_px = 0;
+  Vec3 centroid_robot = Vec3::Zero();  ///< centroid of the visible surface, robot frame, m
+  double height_m = 0;     ///< highest point above the table, m
+  bool touches_border = false;
+};
+
+struct StillScene {
+  std::vector<ObjectCandidate> objects;  ///< by decreasing area
+  bool table_found = false;
+  /// The single object when exactly one was found.
+  const ObjectCandidate* single() const { return objects.size() == 1 ? &objects[0] : nullptr; }
+  /// The largest object, if any.
+  const ObjectCandidate* largest() const { return objects.empty() ? nullptr : &objects[0]; }
+};
+
+/// Segments a still frame. proprioception (optional) gives the robot's hands; without it the hands
+/// are assumed at home_hands (robot frame), e.g. for images recorded with the robot at rest.
+StillScene ObserveStillScene(const RgbdFrame& frame, const Proprioception* proprioception,
+                             const std::vector<Vec3>& home_hands, const StillSceneConfig& config);
+
+/// The frame with the candidates drawn (boxes, mask outlines, centroids), for humans.
+cv::Mat DrawStillScene(const RgbdFrame& frame, const StillScene& scene);
+
+/// The appearance module's input for a candidate: the frame's colour and depth with its mask.
+appearance::AppearanceInput AppearanceInputOf(const RgbdFrame& frame, const ObjectCandidate& object);
+
+}  // namespace macsi::experiments
