@@ -216,12 +216,14 @@ struct MujocoBody::Impl {
     for (int a = 0; a < 2; ++a) kin->qpos[finger_b_qadr[a]] = q[kFinger[a]];
     mj_kinematics(m, kin);
     mj_comPos(m, kin);
+    mj_camlight(m, kin);  // the cameras' poses are not part of mj_kinematics
   }
   void SetKinematicsMeasured() {
     for (int i = 0; i < kNumJoints; ++i) kin->qpos[qadr[i]] = d->qpos[qadr[i]];
     for (int a = 0; a < 2; ++a) kin->qpos[finger_b_qadr[a]] = d->qpos[finger_b_qadr[a]];
     mj_kinematics(m, kin);
     mj_comPos(m, kin);
+    mj_camlight(m, kin);  // the cameras' poses are not part of mj_kinematics
   }
   Pose HandPose(int a) const {
     Pose T = Pose::Identity();
