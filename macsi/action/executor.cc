@@ -425,6 +425,11 @@ ActionExecutor::StepStatus ActionExecutor::RunStep(Run& run, const StepSpec& ste
     for (int j : rest) q_rest.push_back(home[j]);
     body_.MoveJoints(first, q_first, 0.6 * duration);
     body_.MoveJoints(rest, q_rest, duration);
+    // an empty hand opens back to its rest aperture
+    if (!holding_[a]) {
+      const int finger = body_.JointIndex(run.arm == Arm::kLeft ? "l_finger_a" : "r_finger_a");
+      body_.SetAperture(run.arm, home[finger] / body_.joints()[finger].upper, duration);
+    }
     return finish(settle_after_motion(duration, true, false), "done");
   }
   if (kind == "reach") {

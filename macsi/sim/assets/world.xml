@@ -121,6 +121,8 @@
               <inertial pos="0 0 -0.05" mass="0.2" diaginertia="0.0004 0.0004 0.0002"/>
               <site name="l_wrist_ft" pos="0 0 0"/>
               <geom name="l_palm" class="hand" type="box" pos="0 0 -0.035" size="0.03 0.02 0.022"/>
+              <!-- a magenta marker on the back of the hand, for the camera calibration routine -->
+              <geom name="l_marker" class="visual" type="sphere" pos="0.032 0 -0.035" size="0.012" rgba="1 0 1 1"/>
               <site name="l_grasp" pos="0 0 -0.105" size="0.005" rgba="1 0 0 0"/>
               <body name="l_finger_a" pos="0 0 -0.06">
                 <joint name="l_finger_a" class="pad" axis="0 1 0" range="0 0.06"/>
@@ -154,6 +156,8 @@
               <inertial pos="0 0 -0.05" mass="0.2" diaginertia="0.0004 0.0004 0.0002"/>
               <site name="r_wrist_ft" pos="0 0 0"/>
               <geom name="r_palm" class="hand" type="box" pos="0 0 -0.035" size="0.03 0.02 0.022"/>
+              <!-- a magenta marker on the back of the hand, for the camera calibration routine -->
+              <geom name="r_marker" class="visual" type="sphere" pos="0.032 0 -0.035" size="0.012" rgba="1 0 1 1"/>
               <site name="r_grasp" pos="0 0 -0.105" size="0.005" rgba="1 0 0 0"/>
               <body name="r_finger_a" pos="0 0 -0.06">
                 <joint name="r_finger_a" class="pad" axis="0 -1 0" range="0 0.06"/>
