@@ -42,7 +42,9 @@ struct ViewMatch {
   uint32_t view = 0;         ///< view id (stable across save/load)
   uint32_t entity = 0;       ///< id of the entity the view belongs to
   std::string label;         ///< the entity's label b
-  double likelihood = 0;     ///< p in [0, 1]: cosine of the TF-IDF vectors of query and view
+  /// p in [0, 1]: TF-IDF cosine of query and view, averaged over the scoring channels (keypoint
+  /// geometry, keypoint-colour, colour) with the recognition weights
+  double likelihood = 0;
   int label_views = 0;       ///< n: the number of known views of that label
 };
 

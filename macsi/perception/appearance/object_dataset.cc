@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <regex>
 
@@ -151,12 +152,34 @@ void ReadDatasetImage(const DatasetImage& image, DatasetLayout layout, cv::Mat* 
   if (mask->empty() && layout == DatasetLayout::kCoil) *mask = DarkBackgroundMask(*bgr);
 }
 
+std::vector<BenchSample> DatasetSamples(const ObjectDataset& ds, double degrees_per_view) {
+  std::vector<BenchSample> out;
+  for (const DatasetImage& img : ds.images) {
+    BenchSample s;
+    s.name = img.path.filename().string();
+    s.label = img.label;
+    s.train = img.train;
+    if (ds.layout == DatasetLayout::kCoil) s.angle_deg = img.view_index * degrees_per_view;
+    s.load = [img, layout = ds.layout] {
+      AppearanceInput in;
+      ReadDatasetImage(img, layout, &in.bgr, &in.mask);
+      return in;
+    };
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 BenchResult RunObjectBench(const ObjectDataset& ds, const AppearanceConfig& config, const BenchOptions& options) {
+  return RunBench(DatasetSamples(ds, options.degrees_per_view), ds.labels, config, options);
+}
+
+BenchResult RunBench(const std::vector<BenchSample>& samples, const std::vector<std::string>& labels,
+                     const AppearanceConfig& config, const BenchOptions& options) {
   using Clock = std::chrono::steady_clock;
-  const double degrees_per_view = options.degrees_per_view;
-  if (options.holdout_objects < 0 || options.holdout_objects >= static_cast<int>(ds.labels.size()))
-    Fail("holdout objects must be in [0, ", ds.labels.size() - 1, "], got ", options.holdout_objects);
-  const std::vector<std::string> learned(ds.labels.begin(), ds.labels.end() - options.holdout_objects);
+  if (options.holdout_objects < 0 || options.holdout_objects >= static_cast<int>(labels.size()))
+    Fail("holdout objects must be in [0, ", labels.size() - 1, "], got ", options.holdout_objects);
+  const std::vector<std::string> learned(labels.begin(), labels.end() - options.holdout_objects);
   auto is_learned = [&](const std::string& label) {
     return std::find(learned.begin(), learned.end(), label) != learned.end();
   };
@@ -165,66 +188,66 @@ BenchResult RunObjectBench(const ObjectDataset& ds, const AppearanceConfig& conf
   std::vector<double> learn_ms, recog_ms, recog_cpu_ms, right, wrong, holdout;
   int rejected = 0;
 
-  // learning, one object at a time in dataset order
-  std::map<std::string, std::vector<int>> trained_views;
-  for (const DatasetImage& img : ds.images) {
-    if (!img.train || !is_learned(img.label)) continue;
-    cv::Mat bgr, mask;
-    ReadDatasetImage(img, ds.layout, &bgr, &mask);
-    const auto t0 = Clock::now();
-    model.Learn(AppearanceInput{bgr, mask, {}}, img.label);
-    learn_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-    trained_views[img.label].push_back(img.view_index);
-    ++r.train_images;
+  // learning, one object at a time
+  std::map<std::string, std::vector<double>> trained_angles;
+  for (const std::string& label : learned) {
+    for (const BenchSample& sample : samples) {
+      if (!sample.train || sample.label != label) continue;
+      const AppearanceInput input = sample.load();
+      const auto t0 = Clock::now();
+      model.Learn(input, sample.label);
+      learn_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      if (std::isfinite(sample.angle_deg)) trained_angles[label].push_back(sample.angle_deg);
+      ++r.train_images;
+    }
   }
 
-  // recognition of every other view
+  // recognition of every other sample
   std::map<std::string, int> tp, fp, fn;
   std::map<int, std::pair<int, int>> by_angle;  // degrees -> (correct, total)
   int correct = 0, closed_correct = 0, unknown = 0;
-  for (const DatasetImage& img : ds.images) {
-    if (img.train && is_learned(img.label)) continue;
-    cv::Mat bgr, mask;
-    ReadDatasetImage(img, ds.layout, &bgr, &mask);
+  for (const BenchSample& sample : samples) {
+    if (sample.train && is_learned(sample.label)) continue;
+    const AppearanceInput input = sample.load();
     const auto t0 = Clock::now();
     const double c0 = ThreadCpuMs();
-    const Recognition rec = model.Recognize(AppearanceInput{bgr, mask, {}});
+    const Recognition rec = model.Recognize(input);
     recog_cpu_ms.push_back(ThreadCpuMs() - c0);
     recog_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     const std::string answer = rec.BestLabel();
     if (options.details) {
-      BenchResult::Answer a{img.path.filename().string(), img.label, !is_learned(img.label), {}};
+      BenchResult::Answer a{sample.name, sample.label, !is_learned(sample.label), {}};
       for (const ViewMatch& v : rec.views) a.views.push_back({v.label, v.likelihood});
       a.known_mid_fraction = rec.mid_features ? double(rec.known_mid_features) / rec.mid_features : 0;
       r.answers.push_back(std::move(a));
     }
-    if (!is_learned(img.label)) {
+    if (!is_learned(sample.label)) {
       ++r.holdout_images;
       rejected += answer.empty();
       holdout.push_back(rec.BestLikelihood());
       continue;
     }
     ++r.test_images;
-    const bool ok = answer == img.label;
-    closed_correct += !rec.entities.empty() && rec.entities[0].label == img.label;
+    const bool ok = answer == sample.label;
+    closed_correct += !rec.entities.empty() && rec.entities[0].label == sample.label;
     (ok ? right : wrong).push_back(rec.BestLikelihood());
     if (ok) {
       ++correct;
-      ++tp[img.label];
+      ++tp[sample.label];
     } else {
-      ++fn[img.label];
+      ++fn[sample.label];
       if (answer.empty()) ++unknown;
       else ++fp[answer];
-      r.errors.push_back({img.path.filename().string(), answer.empty() ? "unknown" : answer, rec.BestLikelihood()});
+      r.errors.push_back({sample.name, answer.empty() ? "unknown" : answer, rec.BestLikelihood()});
     }
-    if (ds.layout == DatasetLayout::kCoil) {
-      const int period = static_cast<int>(std::lround(360.0 / degrees_per_view));
-      int best = period;
-      for (int t : trained_views[img.label]) {
-        const int d = std::abs(img.view_index - t) % period;
-        best = std::min(best, std::min(d, period - d));
+    const auto trained = trained_angles.find(sample.label);
+    if (std::isfinite(sample.angle_deg) && trained != trained_angles.end()) {
+      double best = 360;
+      for (double t : trained->second) {
+        const double d = std::fmod(std::abs(sample.angle_deg - t), 360.0);
+        best = std::min(best, std::min(d, 360.0 - d));
       }
-      const int deg = static_cast<int>(std::lround(best * degrees_per_view));
+      const int deg = static_cast<int>(std::lround(best));
       by_angle[deg].second += 1;
       by_angle[deg].first += ok;
     }

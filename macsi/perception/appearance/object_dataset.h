@@ -12,6 +12,8 @@
 /// the black background; otherwise the whole image.
 
 #include <filesystem>
+#include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -19,6 +21,7 @@
 #include <opencv2/core.hpp>
 
 #include "macsi/perception/appearance/appearance_config.h"
+#include "macsi/perception/appearance/low_level_features.h"
 
 namespace macsi::appearance {
 
@@ -99,8 +102,26 @@ struct BenchResult {
   std::vector<Answer> answers;  ///< with BenchOptions::details
 };
 
-/// Runs the protocol with a fresh model of config. Each recognition is const and happens after
-/// all learning.
+/// One image of a benchmark: what to learn or recognise, and its truth (for scoring only).
+struct BenchSample {
+  std::string name;   ///< for reports (e.g. the file name)
+  std::string label;  ///< the object's label
+  bool train = false;
+  double angle_deg = std::numeric_limits<double>::quiet_NaN();  ///< turntable angle, degrees, when known
+  std::function<AppearanceInput()> load;  ///< produces the image and mask (called when needed)
+};
+
+/// The protocol on any samples (image folders, simulator renders): learns the training samples
+/// with a fresh model of config, one object at a time in the order of labels, then recognises
+/// every other sample (each recognition is const and happens after all learning). The accuracy
+/// against angular distance is filled for samples with an angle.
+BenchResult RunBench(const std::vector<BenchSample>& samples, const std::vector<std::string>& labels,
+                     const AppearanceConfig& config, const BenchOptions& options = {});
+
+/// The samples of a listed dataset (coil angles from BenchOptions::degrees_per_view).
+std::vector<BenchSample> DatasetSamples(const ObjectDataset& dataset, double degrees_per_view);
+
+/// RunBench on a listed dataset.
 BenchResult RunObjectBench(const ObjectDataset& dataset, const AppearanceConfig& config,
                            const BenchOptions& options = {});
 
