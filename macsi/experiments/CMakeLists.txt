@@ -31,3 +31,10 @@ macsi_cc_library(
   DEPS macsi::experiments macsi::sim macsi::body_mujoco macsi::action
        macsi::caregiver macsi::perception_motion macsi::perception_appearance macsi::curiosity macsi::memory
 )
+
+macsi_cc_test(
+  NAME experiments_loop_test
+  SRCS test/curiosity_experiment_test.cc
+  DEPS macsi::experiments_loop macsi::experiments_evaluation
+  TIMEOUT 900
+)

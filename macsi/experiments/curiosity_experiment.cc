@@ -391,7 +391,12 @@ json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const Cu
     saved_loop["wall_s"] = wall;
     // the modules leave the world before it is saved (their controllers are re-attached at the
     // next step)
-    files.SaveState({world->SaveState(), model.Serialize(), learner.StateToJson(), caregiver_state, saved_loop});
+    const std::string world_state = world->SaveState();
+    files.SaveState({world_state, model.Serialize(), learner.StateToJson(), caregiver_state, saved_loop});
+    // continue from the snapshot itself: restoring recomputes the derived quantities (positions
+    // of bodies, contacts) that MuJoCo otherwise leaves one physics step stale, exactly as a
+    // resumed run sees them
+    world->RestoreState(world_state);
     const json& last_eval = state.evaluations.back();
     files.WriteResults(ToJson(config), state.steps, state.evaluations, wall, config.objects);
     progress.Update(step, "correct " + std::to_string(last_eval["correct"].get<int>()) + "/" +

@@ -1,0 +1,92 @@
+// Smoke runs of experiment III-B: determinism, varying competences, resume == uninterrupted.
+#include "macsi/experiments/curiosity_experiment.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "macsi/caregiver/evaluation_database.h"
+#include "macsi/common/file_io.h"
+#include "macsi/experiments/evaluation/evaluation_set.h"
+
+namespace macsi::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+class CuriosityExperimentTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new fs::path(fs::temp_directory_path() / ("macsi_curiosity_test_" + std::to_string(::getpid())));
+    fs::remove_all(*root_);
+    caregiver::EvaluationDatabaseConfig db;
+    db.images = 5;
+    db.seed = 3;
+    caregiver::RecordEvaluationDatabase(db, sim::LoadDefaultCatalogue(), *root_ / "evaldb");
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*root_);
+    delete root_;
+  }
+
+  static CuriosityExperimentConfig Config(int steps) {
+    CuriosityExperimentConfig c;
+    c.curiosity.strategies = CuriosityExperimentConfig::DefaultStrategies();
+    c.steps = steps;
+    c.eval_every = 2;
+    c.seed = 5;
+    c.objects = {"gray_dog", "yellow_car"};  // objects come back within a few steps
+    c.evaldb = (*root_ / "evaldb").string();
+    return c;
+  }
+
+  static json Run(const CuriosityExperimentConfig& c, const std::string& name, bool resume = false) {
+    const appearance::AppearanceModel extractor(c.appearance);
+    const EvaluationSet set(c.evaldb, extractor, c.still, HomeHandPositions(c.body));
+    CuriosityRunOptions o;
+    o.out = *root_ / name;
+    o.resume = resume;
+    o.progress = false;
+    o.plots = false;
+    o.evaluator = [&set, &c](const appearance::AppearanceModel& m) { return EvaluationJson(set.Evaluate(m), c.objects); };
+    RunCuriosityExperiment(c, o);
+    json r = json::parse(ReadFile(o.out / "result.json"));
+    r["summary"].erase("wall_s");
+    return r;
+  }
+
+  static fs::path* root_;
+};
+
+fs::path* CuriosityExperimentTest::root_ = nullptr;
+
+TEST_F(CuriosityExperimentTest, SameSeedSameResultsAndCompetencesVary) {
+  const json a = Run(Config(4), "a");
+  const json b = Run(Config(4), "b");
+  EXPECT_EQ(a, b);
+  ASSERT_EQ(a["steps"].size(), 4u);
+  std::set<double> competences;
+  for (const auto& s : a["steps"]) competences.insert(s["competence"].get<double>());
+  EXPECT_GT(competences.size(), 1u) << "competence is constant over the steps";
+  EXPECT_EQ(a["evaluations"].size(), 3u);  // before the first step, after 2 and 4
+  EXPECT_TRUE(fs::exists(*root_ / "a" / "timeline.csv"));
+  EXPECT_TRUE(fs::exists(*root_ / "a" / "report.md"));
+}
+
+TEST_F(CuriosityExperimentTest, ResumedRunEqualsUninterruptedRun) {
+  const json whole = Run(Config(4), "whole");
+  Run(Config(2), "split");
+  const json resumed = Run(Config(4), "split", /*resume=*/true);
+  EXPECT_EQ(whole["steps"], resumed["steps"]);
+  EXPECT_EQ(whole["evaluations"], resumed["evaluations"]);
+  EXPECT_EQ(whole["summary"], resumed["summary"]);
+}
+
+TEST_F(CuriosityExperimentTest, ExistingRunNeedsResume) {
+  Run(Config(1), "once");
+  EXPECT_THROW(Run(Config(1), "once"), Error);
+}
+
+}  // namespace
+}  // namespace macsi::experiments
