@@ -11,19 +11,22 @@ namespace macsi::apps {
 void AddExperimentCommand(CLI::App& app);
 void AddCatalogueCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
+void AddActCommand(CLI::App& app);
+void AddCalibrateCommand(CLI::App& app);
 void AddObjectsCommand(CLI::App& app);
 void AddEvalDbCommand(CLI::App& app);
 void AddCaregiverCommand(CLI::App& app);
+void AddPerceiveCommand(CLI::App& app);
 void AddNodeCommand(CLI::App& app);
 void AddLaunchCommand(CLI::App& app);
 void AddRecordCommand(CLI::App& app);
-void AddPerceiveCommand(CLI::App& app);
 
 /// Benchmarks: each adds one subcommand to `macsi bench`.
 void AddBenchSim(CLI::App& bench);
+void AddBenchActions(CLI::App& bench);
 void AddBenchCaregiver(CLI::App& bench);
-void AddBenchMiddleware(CLI::App& bench);
 void AddBenchPerceptionMotion(CLI::App& bench);
+void AddBenchMiddleware(CLI::App& bench);
 // (one line each)
 
 }  // namespace macsi::apps

@@ -32,21 +32,24 @@ int main(int argc, char** argv) {
   macsi::apps::AddExperimentCommand(app);
   macsi::apps::AddCatalogueCommand(app);
   macsi::apps::AddRenderCommand(app);
+  macsi::apps::AddActCommand(app);
+  macsi::apps::AddCalibrateCommand(app);
   macsi::apps::AddObjectsCommand(app);
   macsi::apps::AddEvalDbCommand(app);
   macsi::apps::AddCaregiverCommand(app);
+  macsi::apps::AddPerceiveCommand(app);
   macsi::apps::AddNodeCommand(app);
   macsi::apps::AddLaunchCommand(app);
   macsi::apps::AddRecordCommand(app);
-  macsi::apps::AddPerceiveCommand(app);
 
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print their figures as JSON");
   bench->require_subcommand(1);
   // Benchmarks, one line each.
   macsi::apps::AddBenchSim(*bench);
+  macsi::apps::AddBenchActions(*bench);
   macsi::apps::AddBenchCaregiver(*bench);
-  macsi::apps::AddBenchMiddleware(*bench);
   macsi::apps::AddBenchPerceptionMotion(*bench);
+  macsi::apps::AddBenchMiddleware(*bench);
 
   try {
     app.parse(argc, argv);
