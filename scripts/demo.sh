@@ -1,33 +1,31 @@
 #!/usr/bin/env bash
-# The main job of `make demo`: builds the five objects of the paper's experiment III-B on the
-# simulated table, renders them from the overhead RGB-D sensor and the robot's head camera, and
-# writes a short report. Usage: scripts/demo.sh MACSI_BINARY OUT_DIR
+# The main job of `make demo`: experiment III-B of Ivaldi et al. (2014) — SGIM-ACTS curiosity vs
+# random choice, with an unbiased and a biased caregiver — run as the 2x2 design over a few seeds
+# on all cores, aggregated into out/demo/report.md with the paper's figures beside ours.
+# Usage: scripts/demo.sh MACSI_BINARY OUT_DIR
+# Environment: MACSI_DEMO_SEEDS (default 2; the full study uses 10), MACSI_DEMO_STEPS (default 75).
 set -euo pipefail
 macsi=${1:-build/bin/macsi}
 out=${2:-out/demo}
-objects=gray_dog,violet_sphere,red_bear,yellow_car,cubes
+seeds=${MACSI_DEMO_SEEDS:-2}
+steps=${MACSI_DEMO_STEPS:-75}
 mkdir -p "$out"
-"$macsi" render --objects "$objects" --seed 1 --random-sides --out "$out/overhead"
-"$macsi" render --objects "$objects" --seed 1 --random-sides --camera head --out "$out/head"
-"$macsi" catalogue > "$out/catalogue.txt"
-cat > "$out/report.md" <<MD
-# macsi demo: the simulated table of experiment III-B
-
-The five objects of the paper's experiment III-B ($objects) on the table in front of the
-simulated humanoid, with random resting sides (seed 1).
-
-| overhead RGB-D sensor (colour) | overhead depth (false colour) | robot's head camera |
-|---|---|---|
-| ![](overhead/rgb.png) | ![](overhead/depth_vis.png) | ![](head/rgb.png) |
-
-Depth is metric (\`depth.png\`: 16-bit millimetres, 0 = no depth) with Kinect-like noise; the
-camera's intrinsics and pose in the robot frame are in \`camera.json\`. The scene that was built
-is in \`overhead/scene.yaml\` (rebuild it with \`macsi render --scene overhead/scene.yaml\`).
-
-Object catalogue (\`macsi catalogue\`):
-
-\`\`\`
-$(cat "$out/catalogue.txt")
-\`\`\`
-MD
+# the design skips finished runs and resumes interrupted ones: rerunning continues a stopped demo
+"$macsi" experiment curiosity --all-conditions --seeds "$seeds" --steps "$steps" --out "$out/design"
+"$macsi" render --objects gray_dog,violet_sphere,red_bear,yellow_car,cubes --seed 1 --random-sides \
+  --out "$out/table" > /dev/null
+{
+  echo "# macsi demo: experiment III-B (curiosity vs random, unbiased vs biased teacher)"
+  echo
+  echo "The five objects of the experiment on the simulated table, seen by the robot's RGB-D sensor:"
+  echo
+  echo "| colour | depth |"
+  echo "|---|---|"
+  echo "| ![](table/rgb.png) | ![](table/depth_vis.png) |"
+  echo
+  echo "The 2x2 design over $seeds seed(s) per condition, $steps decision steps per run"
+  echo "(per-run results, figures and reports under \`design/\`):"
+  echo
+  sed -e 's#](\([^h/][^)]*\))#](design/\1)#g' "$out/design/report.md"
+} > "$out/report.md"
 echo "demo: wrote $out/report.md"

@@ -129,8 +129,8 @@ void AddExperimentCommand(CLI::App& app) {
     if (!opt->config.empty()) d.worker_args.insert(d.worker_args.end(), {"--config", opt->config});
     if (!opt->objects.empty()) d.worker_args.insert(d.worker_args.end(), {"--objects", opt->objects});
     if (opt->steps > 0) d.worker_args.insert(d.worker_args.end(), {"--steps", std::to_string(opt->steps)});
-    EnsureEvaluationDatabase(out / "evaldb", config);
-    config.evaldb = (out / "evaldb").string();
+    if (config.evaldb.empty()) config.evaldb = (out / "evaldb").string();
+    EnsureEvaluationDatabase(config.evaldb, config);
     const nlohmann::json summary = experiments::RunCuriosityDesign(config, d);
     std::printf("%s\n", summary.dump(2).c_str());
   });

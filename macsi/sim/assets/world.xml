@@ -15,7 +15,7 @@
 -->
 <mujoco model="macsi_tabletop">
   <compiler angle="degree" autolimits="true"/>
-  <option timestep="0.002" integrator="Euler" cone="elliptic" impratio="2"/>
+  <option timestep="0.002" integrator="Euler" cone="elliptic" impratio="2" jacobian="sparse"/>
   <size njmax="2000" nconmax="400"/>
   <!-- fixed extent: the near and far clipping planes below are fractions of it (2 cm, 8 m) -->
   <statistic extent="2" center="0.4 0 0"/>
