@@ -114,7 +114,8 @@ json AggregateCuriosityDesign(const fs::path& dir) {
   json agg;
   agg["conditions"] = json::object();
   for (const auto& [cond, runs] : results) {
-    std::vector<double> fin, cubes, push, tlt, ask, curve, wall;
+    std::vector<double> fin, cubes, push, tlt, ask, curve, wall, focus;
+    std::map<std::string, int> focus_objects;  // the most-chosen object of each run
     for (const auto& [seed, r] : runs) {
       const json& s = r["summary"];
       fin.push_back(s["final_correct"].get<double>());
@@ -124,6 +125,18 @@ json AggregateCuriosityDesign(const fs::path& dir) {
       ask.push_back(s["share_per_action"]["ask_human"].get<double>());
       curve.push_back(CurveMean(r));
       wall.push_back(s["wall_s"].get<double>());
+      double top = 0;
+      std::string top_object;
+      for (const auto& [obj, share] : s["share_per_object"].items())
+        if (share.get<double>() > top) top = share.get<double>(), top_object = obj;
+      focus.push_back(top);
+      ++focus_objects[top_object];
+    }
+    json final_f = json::object();
+    for (const auto& [obj, v] : runs.begin()->second["evaluations"].back()["f_measure"].items()) {
+      std::vector<double> vals;
+      for (const auto& [seed, r] : runs) vals.push_back(r["evaluations"].back()["f_measure"].value(obj, 0.0));
+      final_f[obj] = Stats(vals);
     }
     json per_object = json::object();
     for (const auto& [obj, v] : runs.begin()->second["summary"]["share_per_object"].items()) {
@@ -134,7 +147,9 @@ json AggregateCuriosityDesign(const fs::path& dir) {
     agg["conditions"][cond] = {{"final_correct", Stats(fin)},  {"share_cubes", Stats(cubes)},
                                {"share_push", Stats(push)},    {"share_take_lift_throw", Stats(tlt)},
                                {"share_ask_human", Stats(ask)}, {"curve_mean_correct", Stats(curve)},
-                               {"share_per_object", per_object}, {"wall_s", Stats(wall)}, {"seeds", runs.size()}};
+                               {"share_per_object", per_object}, {"wall_s", Stats(wall)}, {"seeds", runs.size()},
+                               {"share_most_chosen_object", Stats(focus)}, {"most_chosen_object", focus_objects},
+                               {"final_f_measure", final_f}};
   }
   // seed-paired differences
   auto paired = [&](const std::string& a, const std::string& b, auto metric) -> json {
@@ -179,6 +194,18 @@ json AggregateCuriosityDesign(const fs::path& dir) {
   md << "| paper, SGIM-ACTS unbiased | 1 | 57 | 54 % | 50.9 % | 23.7 % | 25.4 % |\n";
   md << "| paper, SGIM-ACTS biased | 1 | – | 51 % | 23.0 % | 40.5 % | 36.5 % |\n";
   md << "| paper, random | 1 | 50 | – | – | – | – |\n\n";
+  md << "Focus and final f-measure per object (mean over seeds):\n\n";
+  md << "| condition | time on its most-chosen object | most-chosen object (runs) | final f-measure per object |\n";
+  md << "|---|---|---|---|\n";
+  for (const auto& [cond, c] : agg["conditions"].items()) {
+    std::ostringstream objs, fm;
+    for (const auto& [o, n] : c["most_chosen_object"].items()) objs << o << " " << n << " ";
+    for (const auto& [o, v] : c["final_f_measure"].items())
+      fm << o << " " << std::setprecision(2) << v["mean"].get<double>() << " ";
+    md << "| " << cond << " | " << std::setprecision(1) << 100 * c["share_most_chosen_object"]["mean"].get<double>()
+       << " % | " << objs.str() << "| " << fm.str() << "|\n";
+  }
+  md << "\n";
   md << "Seed-paired differences (mean ± 95 % interval; *excludes zero* = significant):\n\n";
   for (const auto& [k, v] : agg["paired"].items()) {
     if (v.is_null()) continue;

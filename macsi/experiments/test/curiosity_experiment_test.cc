@@ -1,5 +1,6 @@
 // Smoke runs of experiment III-B: determinism, varying competences, resume == uninterrupted.
 #include "macsi/experiments/curiosity_experiment.h"
+#include "macsi/experiments/design.h"
 
 #include <filesystem>
 
@@ -81,6 +82,22 @@ TEST_F(CuriosityExperimentTest, ResumedRunEqualsUninterruptedRun) {
   EXPECT_EQ(whole["steps"], resumed["steps"]);
   EXPECT_EQ(whole["evaluations"], resumed["evaluations"]);
   EXPECT_EQ(whole["summary"], resumed["summary"]);
+}
+
+TEST_F(CuriosityExperimentTest, DesignAggregatesRunsIntoPairedDifferences) {
+  for (const char* strategy : {"sgim", "random"}) {
+    CuriosityExperimentConfig c = Config(2);
+    c.strategy = strategy;
+    Run(c, std::string("design/") + strategy + "_unbiased/seed_5");
+  }
+  const json agg = AggregateCuriosityDesign(*root_ / "design");
+  ASSERT_TRUE(agg["conditions"].contains("sgim_unbiased"));
+  ASSERT_TRUE(agg["conditions"].contains("random_unbiased"));
+  EXPECT_EQ(agg["conditions"]["sgim_unbiased"]["seeds"], 1);
+  EXPECT_TRUE(agg["conditions"]["sgim_unbiased"]["final_f_measure"].contains("gray_dog"));
+  EXPECT_EQ(agg["paired"]["sgim_minus_random_final_unbiased"]["n"], 1);
+  EXPECT_TRUE(agg["paired"]["sgim_minus_random_final_biased"].is_null());
+  EXPECT_TRUE(fs::exists(*root_ / "design" / "report.md"));
 }
 
 TEST_F(CuriosityExperimentTest, ExistingRunNeedsResume) {
