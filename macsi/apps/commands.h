@@ -24,6 +24,7 @@ void AddRecordCommand(CLI::App& app);
 /// Benchmarks: each adds one subcommand to `macsi bench`.
 void AddBenchSim(CLI::App& bench);
 void AddBenchActions(CLI::App& bench);
+void AddBenchAppearanceSim(CLI::App& bench);
 void AddBenchCaregiver(CLI::App& bench);
 void AddBenchPerceptionMotion(CLI::App& bench);
 void AddBenchMiddleware(CLI::App& bench);

@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   // Benchmarks, one line each.
   macsi::apps::AddBenchSim(*bench);
   macsi::apps::AddBenchActions(*bench);
+  macsi::apps::AddBenchAppearanceSim(*bench);
   macsi::apps::AddBenchCaregiver(*bench);
   macsi::apps::AddBenchPerceptionMotion(*bench);
   macsi::apps::AddBenchMiddleware(*bench);

@@ -26,15 +26,15 @@ macsi_cc_test(
 
 macsi_cc_library(
   NAME experiments_loop
-  HDRS curiosity_experiment.h design.h
-  SRCS curiosity_experiment.cc design.cc
+  HDRS curiosity_experiment.h design.h rendered_views.h
+  SRCS curiosity_experiment.cc design.cc rendered_views.cc
   DEPS macsi::experiments macsi::sim macsi::body_mujoco macsi::action
        macsi::caregiver macsi::perception_motion macsi::perception_appearance macsi::curiosity macsi::memory
 )
 
 macsi_cc_test(
   NAME experiments_loop_test
-  SRCS test/curiosity_experiment_test.cc
+  SRCS test/curiosity_experiment_test.cc test/rendered_views_test.cc
   DEPS macsi::experiments_loop macsi::experiments_evaluation
   TIMEOUT 900
 )
