@@ -2,6 +2,7 @@
 // metric depth, noise) and physics speed of the tabletop scene with robot, caregiver and the
 // five objects of experiment III-B. Prints JSON.
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 
 #include <nlohmann/json.hpp>
@@ -17,6 +18,14 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
+// CPU time of the whole process (every thread, llvmpipe's rasteriser threads included), s: on a
+// busy machine wall time overstates the cost, CPU time does not.
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 nlohmann::json RenderRate(int width, int height, int frames) {
   const sim::ObjectCatalogue cat = sim::LoadDefaultCatalogue();
   sim::SceneSpec scene = sim::MakeTableScene(sim::ExperimentIIIBObjects(), cat, 1, true);
@@ -26,13 +35,16 @@ nlohmann::json RenderRate(int width, int height, int frames) {
   auto world = sim::World::Create(scene, cat);
   world->Render(sim::kOverheadCamera);  // context creation and first upload outside the timing
   const auto t0 = Clock::now();
+  const double c0 = ProcessCpuSeconds();
   for (int i = 0; i < frames; ++i) {
     world->Step(16);  // objects and robot keep still, but the scene is re-uploaded per frame
     world->Render(sim::kOverheadCamera);
   }
   const double s = Seconds(t0, Clock::now());
+  const double cpu = ProcessCpuSeconds() - c0;
   return {{"width", width}, {"height", height}, {"frames", frames},
-          {"frames_per_s", frames / s}, {"ms_per_frame", 1000.0 * s / frames}};
+          {"frames_per_s", frames / s}, {"ms_per_frame", 1000.0 * s / frames},
+          {"cpu_ms_per_frame", 1000.0 * cpu / frames}, {"frames_per_cpu_s", frames / cpu}};
 }
 
 }  // namespace
@@ -48,10 +60,13 @@ void AddBenchSim(CLI::App& bench) {
     auto world = sim::World::Create(sim::MakeTableScene(sim::ExperimentIIIBObjects(), cat, 1, true), cat);
     const int steps = 20000;
     const auto t0 = Clock::now();
+    const double c0 = ProcessCpuSeconds();
     world->Step(steps);
     const double s = Seconds(t0, Clock::now());
+    const double cpu = ProcessCpuSeconds() - c0;
     out["physics"] = {{"objects", 5}, {"timestep_s", world->timestep()}, {"steps", steps},
-                      {"steps_per_s", steps / s}, {"real_time_factor", steps * world->timestep() / s}};
+                      {"steps_per_s", steps / s}, {"real_time_factor", steps * world->timestep() / s},
+                      {"real_time_factor_per_cpu_s", steps * world->timestep() / cpu}};
     const double step_ms = 1000.0 * s / steps * 16;
     for (auto [w, h] : {std::pair{320, 240}, std::pair{640, 480}}) {
       nlohmann::json r = RenderRate(w, h, *frames);

@@ -22,7 +22,7 @@
 
   <visual>
     <global offwidth="640" offheight="480"/>
-    <quality shadowsize="0" offsamples="0"/>
+    <quality shadowsize="0" offsamples="0" numslices="16" numstacks="8"/>
     <map znear="0.01" zfar="4"/>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.45 0.45 0.45" specular="0.05 0.05 0.05"/>
   </visual>
