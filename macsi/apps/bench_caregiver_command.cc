@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <map>
 
 #include <nlohmann/json.hpp>
@@ -18,9 +19,16 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 struct Samples {
-  std::vector<double> sim, wall;
+  std::vector<double> sim, wall, cpu;
   int failures = 0;
 };
+
+// This process's CPU time, s: unlike wall time, not inflated by other jobs on the machine.
+double CpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 
 double Median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -65,14 +73,17 @@ void AddBenchCaregiver(CLI::App& bench) {
         for (const std::string& id : sim::ExperimentIIIBObjects()) {
           for (const char* what : {"present", "show", "manipulate"}) {
             const auto t0 = Clock::now();
+            const double c0 = CpuSeconds();
             caregiver::BehaviourOutcome o;
             if (std::string(what) == "present") o = cg.Present(id, none, rng);
             else if (std::string(what) == "show") o = cg.Show(id, none, rng);
             else o = cg.Manipulate(id, none, rng);
             const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+            const double cpu = CpuSeconds() - c0;
             for (const std::string& key : {std::string(what), std::string(what) + "/" + teacher}) {
               all[key].sim.push_back(o.duration_s);
               all[key].wall.push_back(wall);
+              all[key].cpu.push_back(cpu);
               if (!o.success) ++all[key].failures;
             }
           }
@@ -81,11 +92,12 @@ void AddBenchCaregiver(CLI::App& bench) {
     }
     bool met = true;
     for (const auto& [key, s] : all) {
-      double sim_total = 0, wall_total = 0, worst = 1e9;
+      double sim_total = 0, wall_total = 0, cpu_total = 0, worst = 1e9;
       std::vector<double> ratios;
       for (size_t i = 0; i < s.sim.size(); ++i) {
         sim_total += s.sim[i];
         wall_total += s.wall[i];
+        cpu_total += s.cpu[i];
         ratios.push_back(s.sim[i] / s.wall[i]);
         worst = std::min(worst, s.sim[i] / s.wall[i]);
       }
@@ -96,11 +108,13 @@ void AddBenchCaregiver(CLI::App& bench) {
                                 {"median_simulated_s", Median(s.sim)},
                                 {"median_wall_s", Median(s.wall)},
                                 {"simulated_over_wall", sim_total / wall_total},
+                                {"simulated_over_cpu", sim_total / cpu_total},
                                 {"median_simulated_over_wall", Median(ratios)},
                                 {"worst_simulated_over_wall", worst},
                                 {"target_wall_le_simulated_over_10", ok}};
     }
     out["target_met"] = met;
+    out["note"] = "wall time counts other jobs sharing the machine; cpu time is this process's own";
     std::printf("%s\n", out.dump(2).c_str());
   });
 }
