@@ -38,3 +38,22 @@ macsi_cc_test(
   DEPS macsi::experiments_loop macsi::experiments_evaluation
   TIMEOUT 900
 )
+
+# Experiment III-A, the push-left study: the loop joins macsi_experiments_loop (and its guard
+# against ground truth); its validation against the segmentation render joins the evaluation.
+target_sources(macsi_experiments_loop PRIVATE push_experiment.h push_experiment.cc push_statistics.h push_statistics.cc)
+target_sources(macsi_experiments_evaluation PRIVATE evaluation/push_validation.h evaluation/push_validation.cc)
+target_link_libraries(macsi_experiments_evaluation PUBLIC macsi::sim_ground_truth)
+
+macsi_cc_test(
+  NAME push_statistics_test
+  SRCS test/push_statistics_test.cc
+  DEPS macsi::experiments_loop
+)
+
+macsi_cc_test(
+  NAME push_experiment_test
+  SRCS test/push_experiment_test.cc
+  DEPS macsi::experiments_loop macsi::experiments_evaluation
+  TIMEOUT 300
+)

@@ -1,0 +1,22 @@
+#pragma once
+/// Validation of the push-left study's perception against simulator ground truth: the true
+/// visible-surface centroid of an object, measured the way perception measures its own (the mean
+/// 3-D point of the object's pixels with depth in the frame), with the pixels taken from the
+/// segmentation render instead of the perceived mask. Evaluation only: the loop receives it as a
+/// TrueCentroidProbe and records it beside its perceived values.
+
+#include <optional>
+#include <string>
+
+#include "macsi/common/geometry.h"
+#include "macsi/common/rgbd_frame.h"
+#include "macsi/sim/world.h"
+
+namespace macsi::experiments {
+
+/// The true visible-surface centroid (robot frame, m) of object id in frame, a frame of the
+/// overhead camera rendered from the world's current state (no simulated time between the two);
+/// nullopt when none of the object's pixels has depth.
+std::optional<Vec3> TrueVisibleCentroid(const sim::World& world, const RgbdFrame& frame, const std::string& id);
+
+}  // namespace macsi::experiments

@@ -1,0 +1,136 @@
+#pragma once
+/// Experiment III-A of Ivaldi et al. (2014): the push-left study. Every object is pushed
+/// `trials` times by the robot; each time the caregiver first puts it on the table (a reachable
+/// place, a random heading, another resting side than the last time), and the robot measures
+/// with its own perception what the push did: the displacement of the object's visible-surface
+/// centroid in the robot frame between the still scenes before (pre) and after (post), whether
+/// its main view changed (the appearance module's view of the object at pre and at post), and
+/// how many views it has collected of the object. From the median displacement along the push
+/// the objects fall into the paper's rolling classes (Fig. 13).
+///
+/// The push is the push_left primitive at one fixed stroke for every object: the right hand, a
+/// vertical paddle, starts beside the object's perceived right edge and moves along +y at 0.25
+/// m/s until it has travelled `stroke_m` beyond the point where it first felt the object.
+///
+/// Each object is its own run (a world holding that object alone, a fresh appearance model, seeded
+/// streams derived from the seed and the object id), so an object's trials do not depend on
+/// which other objects are studied, in which order, or in which process. Runs are resumable at
+/// every trial boundary; a resumed run gives the same trials as an uninterrupted one.
+///
+/// The loop sees only pixels, proprioception and action outcomes. The true displacement is
+/// recorded beside the perceived one for validation only, through a probe the composition root
+/// supplies from the evaluation code.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "macsi/action/executor.h"
+#include "macsi/body/mujoco_body.h"
+#include "macsi/caregiver/caregiver.h"
+#include "macsi/experiments/push_statistics.h"
+#include "macsi/experiments/still_scene.h"
+#include "macsi/perception/appearance/appearance_config.h"
+#include "macsi/sim/world.h"
+
+namespace macsi::experiments {
+
+struct PushExperimentConfig {
+  /// Object ids; empty: the whole catalogue, in catalogue order.
+  std::vector<std::string> objects;
+  int trials = 30;  ///< pushes per object (the paper: 30)
+  uint64_t seed = 1;
+  /// The push: hand travel after first contact (m) and speed (m/s) of the push_left stroke, the
+  /// same for every object. At the primitive's default 0.25 m/s the hand's paddle keeps a ball
+  /// from spinning until it brakes, and the ball leaves it at about 0.1 m/s: nothing rolls
+  /// beyond 0.15 m. At 0.5 m/s a box still moves about 0.1 m (< 0.15 m).
+  double stroke_m = 0.08;
+  double speed_m_s = 0.5;
+  /// The hand starts this far (m) to the right (−y) of the object's perceived right edge (the
+  /// paddle is 4 cm thick: its face is half of that closer).
+  double start_clearance_m = 0.06;
+  /// Waiting for the scene to be still: the overhead frame is compared with the one
+  /// `still_period_s` earlier; the scene is still when at most `still_max_pixels` pixels changed
+  /// by more than `still_grey_levels` for `still_checks` comparisons in a row, or after
+  /// `still_timeout_s`.
+  double still_period_s = 0.2;
+  int still_grey_levels = 12;
+  int still_max_pixels = 30;
+  int still_checks = 2;
+  double still_timeout_s = 10.0;
+  /// Presentations asked of the caregiver at most per trial (when the robot does not see the
+  /// object alone on the table after one).
+  int max_presents = 3;
+  RollingThresholds rolling;
+  appearance::AppearanceConfig appearance;
+  StillSceneConfig still;
+  /// Where the caregiver puts the objects: x in [0.37, 0.45] m, y in [-0.13, -0.03] m (robot
+  /// frame), within the right hand's reach, so that an object rolling 0.5 m along +y stays on
+  /// the table and in the sensor's view, clear of the robot's resting left hand.
+  caregiver::CaregiverConfig caregiver = DefaultCaregiver();
+  action::ExecutorConfig action;
+  body::MujocoBodyConfig body;
+
+  static caregiver::CaregiverConfig DefaultCaregiver();
+  void Validate() const;
+};
+
+/// Reads a YAML file of the config (every key optional; unknown keys are an error).
+PushExperimentConfig ReadPushExperimentConfig(const std::filesystem::path& path);
+nlohmann::json ToJson(const PushExperimentConfig& config);
+
+/// For validation only: the true visible-surface centroid (robot frame, m) of object `id` in a
+/// frame just rendered from the world's current state, or nullopt when none of it is visible.
+/// Supplied by the composition root from the evaluation code (it reads simulator ground truth);
+/// the loop only records what it returns.
+using TrueCentroidProbe =
+    std::function<std::optional<Vec3>(const sim::World& world, const RgbdFrame& frame, const std::string& id)>;
+
+struct PushRunOptions {
+  /// Run folder: result.json, trials.csv, report.md, figures, objects/<id>/ (one run per object).
+  std::filesystem::path out;
+  TrueCentroidProbe true_centroid;  ///< optional
+  bool resume = false;    ///< continue the study in `out`, keeping finished trials
+  bool progress = true;   ///< progress bar on stderr
+  bool plots = true;      ///< write the PNG figures at the end
+  /// Write every push's pre and post frames with perception drawn to objects/<id>/frames/.
+  bool save_frames = false;
+  /// Worker processes (each runs whole objects): 0 = one per core, 1 = everything in this process.
+  int jobs = 0;
+  /// Arguments a worker process needs besides `--worker --objects ID --out DIR` (e.g. --config
+  /// FILE, --trials N, --seed S), to rebuild this config. Workers run `macsi experiment push`.
+  std::vector<std::string> worker_args;
+};
+
+/// Runs (or resumes, when dir holds a saved run and resume is set) the pushes of one object into
+/// run folder dir (trials.json and the resumable state); on_trial (optional) is called with the
+/// number of trials done after each one. Returns the trials. Throws macsi::Error on bad input.
+nlohmann::json RunPushObject(const PushExperimentConfig& config, const std::string& id,
+                             const std::filesystem::path& dir, const TrueCentroidProbe& true_centroid,
+                             bool resume, const std::function<void(int done)>& on_trial = {},
+                             bool save_frames = false);
+
+/// A worker process's share of a study started by RunPushExperiment: runs (or resumes) object id
+/// into out/objects/<id>, after checking that config is the study's (out/study.json).
+void RunPushWorker(const PushExperimentConfig& config, const std::string& id, const std::filesystem::path& out,
+                   const TrueCentroidProbe& true_centroid, bool save_frames = false);
+
+/// Runs (or resumes) the study: every object, in worker processes when options.jobs != 1, then
+/// the aggregate (result.json, trials.csv, report.md, figures). Returns result.json's content.
+nlohmann::json RunPushExperiment(const PushExperimentConfig& config, const PushRunOptions& options);
+
+/// The aggregate of the per-object runs under dir/objects (result.json's content), written with
+/// trials.csv and report.md into dir.
+nlohmann::json WritePushResults(const PushExperimentConfig& config, const std::filesystem::path& dir,
+                                double wall_s);
+
+/// The per-object summary JSON (median_dx, q1_dx, q3_dx, ..., view_change_rate, n_views,
+/// rolling_class, perceived_vs_true_error_m) of one object's trials.
+nlohmann::json SummariseObjectTrials(const nlohmann::json& trials, const RollingThresholds& thresholds);
+
+}  // namespace macsi::experiments

@@ -1,0 +1,78 @@
+#include "macsi/experiments/push_statistics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace macsi::experiments {
+
+const char* RollingClassName(RollingClass c) {
+  switch (c) {
+    case RollingClass::kRollsFreely:
+      return "rolls_freely";
+    case RollingClass::kRollsAlongAxis:
+      return "rolls_along_axis";
+    case RollingClass::kDoesNotRoll:
+      return "does_not_roll";
+  }
+  return "does_not_roll";
+}
+
+RollingClass ClassifyRolling(double median_dy_m, const RollingThresholds& t) {
+  if (median_dy_m > t.free_m) return RollingClass::kRollsFreely;
+  if (median_dy_m > t.axis_m) return RollingClass::kRollsAlongAxis;
+  return RollingClass::kDoesNotRoll;
+}
+
+Quartiles QuartilesOf(std::vector<double> v) {
+  Quartiles q;
+  q.n = static_cast<int>(v.size());
+  if (v.empty()) return q;
+  std::sort(v.begin(), v.end());
+  // linear interpolation at rank p (n − 1)
+  auto at = [&](double p) {
+    const double h = p * (v.size() - 1);
+    const size_t lo = static_cast<size_t>(std::floor(h));
+    const size_t hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (h - lo) * (v[hi] - v[lo]);
+  };
+  q.q1 = at(0.25);
+  q.median = at(0.5);
+  q.q3 = at(0.75);
+  return q;
+}
+
+PushSummary SummarisePushes(const std::vector<PushMeasure>& pushes, const RollingThresholds& thresholds) {
+  PushSummary s;
+  s.trials = static_cast<int>(pushes.size());
+  std::vector<double> dx, dy, dz, ex, ey, ez;
+  int changed = 0, toppled = 0;
+  for (const PushMeasure& p : pushes) {
+    if (!p.measured) continue;
+    ++s.measured;
+    dx.push_back(p.displacement.x());
+    dy.push_back(p.displacement.y());
+    dz.push_back(p.displacement.z());
+    changed += p.view_changed;
+    toppled += std::abs(p.displacement.z()) > kToppleDz;
+    if (p.true_displacement) {
+      const Vec3 e = (p.displacement - *p.true_displacement).cwiseAbs();
+      ex.push_back(e.x());
+      ey.push_back(e.y());
+      ez.push_back(e.z());
+    }
+  }
+  s.dx = QuartilesOf(dx);
+  s.dy = QuartilesOf(dy);
+  s.dz = QuartilesOf(dz);
+  if (s.measured > 0) {
+    s.view_change_rate = static_cast<double>(changed) / s.measured;
+    s.topple_rate = static_cast<double>(toppled) / s.measured;
+  }
+  s.rolling = ClassifyRolling(s.dy.median, thresholds);
+  s.validated = static_cast<int>(ex.size());
+  if (!ex.empty())
+    s.perceived_vs_true_error = Vec3(QuartilesOf(ex).median, QuartilesOf(ey).median, QuartilesOf(ez).median);
+  return s;
+}
+
+}  // namespace macsi::experiments

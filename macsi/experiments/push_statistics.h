@@ -1,0 +1,73 @@
+#pragma once
+/// Statistics of the push-left study (experiment III-A of Ivaldi et al. 2014, Fig. 9 and 13):
+/// quartiles of the displacements an object underwent, the share of pushes that changed its main
+/// view, and the "rolling" class read from the median displacement along the push (y).
+///
+/// Displacements are in the robot frame (x forward, y left, z up), metres.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "macsi/common/geometry.h"
+
+namespace macsi::experiments {
+
+/// The classes of the paper's Fig. 13.
+enum class RollingClass {
+  kRollsFreely,     ///< median Δy above the free threshold: no preferred direction (spherical)
+  kRollsAlongAxis,  ///< between the two thresholds: one favourable axis (cylinder, wheels)
+  kDoesNotRoll,     ///< below the axis threshold
+};
+/// "rolls_freely", "rolls_along_axis", "does_not_roll".
+const char* RollingClassName(RollingClass c);
+
+/// The thresholds on the median y displacement, m (the paper's 0.30 and 0.15).
+struct RollingThresholds {
+  double free_m = 0.30;
+  double axis_m = 0.15;
+};
+
+/// The class of a median y displacement (m, positive = moved the way it was pushed). A value
+/// exactly on a threshold belongs to the lower class (the paper: "more than 0.3 m").
+RollingClass ClassifyRolling(double median_dy_m, const RollingThresholds& thresholds = {});
+
+/// First quartile, median and third quartile by linear interpolation between order statistics
+/// (the "type 7" definition of R and numpy's default). n = 0 gives zeros.
+struct Quartiles {
+  double q1 = 0, median = 0, q3 = 0;
+  int n = 0;
+};
+Quartiles QuartilesOf(std::vector<double> values);
+
+/// What one push measured, as the summary needs it.
+struct PushMeasure {
+  /// The object was perceived, alone, both before and after the push: the rest is meaningful.
+  bool measured = false;
+  Vec3 displacement = Vec3::Zero();  ///< perceived post − pre visible-surface centroid, m
+  bool view_changed = false;         ///< the main view after differs from the one before
+  /// The true visible-surface centroid displacement, when the evaluation measured it.
+  std::optional<Vec3> true_displacement;
+};
+
+struct PushSummary {
+  int trials = 0;    ///< pushes attempted
+  int measured = 0;  ///< pushes with both pre and post perceived
+  Quartiles dx, dy, dz;
+  double view_change_rate = 0;  ///< share of measured pushes that changed the main view
+  /// Share of measured pushes with |Δz| above the toppling threshold (the object fell over or
+  /// was stood up).
+  double topple_rate = 0;
+  RollingClass rolling = RollingClass::kDoesNotRoll;
+  /// Median absolute difference between perceived and true displacement, per axis, m, and the
+  /// number of pushes it is over (0: no ground truth recorded).
+  Vec3 perceived_vs_true_error = Vec3::Zero();
+  int validated = 0;
+};
+
+/// |Δz| above this (m) counts as a topple.
+inline constexpr double kToppleDz = 0.02;
+
+PushSummary SummarisePushes(const std::vector<PushMeasure>& pushes, const RollingThresholds& thresholds = {});
+
+}  // namespace macsi::experiments

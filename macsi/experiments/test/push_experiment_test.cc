@@ -1,0 +1,155 @@
+// Smoke runs of experiment III-A (the push-left study): two runs agree, a resumed run equals an
+// uninterrupted one, the results hold what the figures and the report read, and the sensor sees
+// an object that rolled 0.5 m from anywhere the caregiver puts it.
+#include "macsi/experiments/push_experiment.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "macsi/common/error.h"
+#include "macsi/common/file_io.h"
+#include "macsi/experiments/evaluation/push_validation.h"
+
+namespace macsi::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+class PushExperimentTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new fs::path(fs::temp_directory_path() / ("macsi_push_test_" + std::to_string(::getpid())));
+    fs::remove_all(*root_);
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*root_);
+    delete root_;
+  }
+
+  static PushExperimentConfig Config() {
+    PushExperimentConfig c;
+    c.objects = {"green_box", "blue_ball"};
+    c.trials = 2;
+    c.seed = 3;
+    return c;
+  }
+
+  static PushRunOptions Options(const std::string& name) {
+    PushRunOptions o;
+    o.out = *root_ / name;
+    o.true_centroid = TrueVisibleCentroid;
+    o.progress = false;
+    o.plots = false;
+    o.jobs = 1;
+    return o;
+  }
+
+  // An object's trials without the wall times.
+  static json Trials(const fs::path& dir, const std::string& id) {
+    json t = json::parse(ReadFile(dir / "objects" / id / "trials.json")).at("trials");
+    for (json& trial : t) trial.erase("wall_s");
+    return t;
+  }
+
+  static fs::path* root_;
+};
+fs::path* PushExperimentTest::root_ = nullptr;
+
+TEST_F(PushExperimentTest, TwoRunsAgreeAndTheResultsHoldWhatTheFiguresRead) {
+  const PushExperimentConfig c = Config();
+  const json a = RunPushExperiment(c, Options("a"));
+  RunPushExperiment(c, Options("b"));
+  for (const std::string& id : c.objects) EXPECT_EQ(Trials(*root_ / "a", id), Trials(*root_ / "b", id)) << id;
+
+  // result.json: the per-object keys the plots and the report read
+  ASSERT_EQ(a.at("objects").size(), 2u);
+  for (const std::string& id : c.objects) {
+    const json& o = a["objects"][id];
+    for (const char* k : {"median_dx", "q1_dx", "q3_dx", "median_dy", "q1_dy", "q3_dy", "median_dz", "q1_dz", "q3_dz",
+                          "view_change_rate", "n_views", "rolling_class", "perceived_vs_true_error_m"})
+      EXPECT_TRUE(o.contains(k)) << id << " " << k;
+    EXPECT_EQ(o["trials"], 2) << id;
+    EXPECT_EQ(o["measured"], 2) << id;
+    EXPECT_GE(o["n_views"].get<int>(), 1) << id;
+    // the push moved the object left, and the robot measured it as the ground truth does
+    EXPECT_GT(o["median_dy"].get<double>(), 0.03) << id;
+    EXPECT_LT(o["perceived_vs_true_error_m"]["x"].get<double>(), 0.01) << id;
+    EXPECT_LT(o["perceived_vs_true_error_m"]["y"].get<double>(), 0.01) << id;
+  }
+  // a box moves less than 0.15 m under the study's stroke
+  EXPECT_LT(a["objects"]["green_box"]["median_dy"].get<double>(), 0.15);
+  EXPECT_TRUE(a.contains("wall_s"));
+  EXPECT_EQ(a["config"]["stroke_m"], c.stroke_m);
+
+  // trials.csv: a header and one row per push; objects.csv: one row per object
+  auto lines = [](const fs::path& f) {
+    std::ifstream in(f);
+    int n = 0;
+    for (std::string line; std::getline(in, line);) ++n;
+    return n;
+  };
+  EXPECT_EQ(lines(*root_ / "a" / "trials.csv"), 1 + 4);
+  EXPECT_EQ(lines(*root_ / "a" / "objects.csv"), 1 + 2);
+  const std::string report = ReadFile(*root_ / "a" / "report.md");
+  EXPECT_NE(report.find("paper"), std::string::npos);
+  EXPECT_NE(report.find("blue ball"), std::string::npos);
+
+  // a folder holding a study is not overwritten without --resume
+  EXPECT_THROW(RunPushExperiment(c, Options("a")), Error);
+  // resuming a finished study only rewrites its results
+  PushRunOptions again = Options("a");
+  again.resume = true;
+  RunPushExperiment(c, again);
+  EXPECT_EQ(Trials(*root_ / "a", "green_box"), Trials(*root_ / "b", "green_box"));
+}
+
+TEST_F(PushExperimentTest, ResumedRunEqualsUninterrupted) {
+  PushExperimentConfig c = Config();
+  c.objects = {"green_box"};
+  const fs::path whole = *root_ / "whole" / "objects" / "green_box";
+  const fs::path cut = *root_ / "cut" / "objects" / "green_box";
+  RunPushObject(c, "green_box", whole, TrueVisibleCentroid, false);
+  // interrupted after the first trial (its state saved), then resumed
+  EXPECT_THROW(RunPushObject(c, "green_box", cut, TrueVisibleCentroid, false,
+                             [](int done) {
+                               if (done == 1) throw std::runtime_error("interrupted");
+                             }),
+               std::runtime_error);
+  EXPECT_EQ(json::parse(ReadFile(cut / "trials.json"))["done"], 1);
+  RunPushObject(c, "green_box", cut, TrueVisibleCentroid, true);
+  EXPECT_EQ(Trials(*root_ / "cut", "green_box"), Trials(*root_ / "whole", "green_box"));
+  // another configuration cannot resume the run
+  PushExperimentConfig other = c;
+  other.stroke_m = 0.05;
+  EXPECT_THROW(RunPushObject(other, "green_box", cut, TrueVisibleCentroid, true), Error);
+}
+
+TEST_F(PushExperimentTest, AnObjectRollingHalfAMetreStaysOnTheTableAndInView) {
+  const PushExperimentConfig c;
+  auto world = sim::World::Create(sim::SceneSpec{}, sim::LoadDefaultCatalogue());
+  const CameraModel cam = world->Camera(sim::kOverheadCamera);
+  const double radius = 0.06;  // the largest rolling toy (the sphere) with a margin
+  for (double x : {c.caregiver.place_x_min, c.caregiver.place_x_max})
+    for (double y : {c.caregiver.place_y_min, c.caregiver.place_y_max}) {
+      // the far side of the object, 0.5 m to the left of where it was put, on the table top
+      const Vec3 p(x, y + 0.5 + radius, 0.0);
+      EXPECT_LT(p.y(), 0.9) << "beyond the table";
+      const Vec3 pc = cam.T_robot_camera.inverse() * p;
+      ASSERT_GT(pc.z(), 0);
+      const Vec2 px = cam.intrinsics.Project(pc);
+      EXPECT_GE(px.x(), 0) << x << " " << y;
+      EXPECT_LT(px.x(), cam.intrinsics.width) << x << " " << y;
+      EXPECT_GE(px.y(), 0) << x << " " << y;
+      EXPECT_LT(px.y(), cam.intrinsics.height) << x << " " << y;
+    }
+}
+
+}  // namespace
+}  // namespace macsi::experiments
