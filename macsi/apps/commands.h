@@ -9,6 +9,7 @@ namespace macsi::apps {
 
 // Subcommands (one line each).
 void AddExperimentCommand(CLI::App& app);
+void AddExperimentPushCommand(CLI::App& experiment);  // `macsi experiment push`
 void AddCatalogueCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 void AddActCommand(CLI::App& app);

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
 
   // Subcommands, one line each.
   macsi::apps::AddExperimentCommand(app);
+  macsi::apps::AddExperimentPushCommand(*app.get_subcommand("experiment"));
   macsi::apps::AddCatalogueCommand(app);
   macsi::apps::AddRenderCommand(app);
   macsi::apps::AddActCommand(app);

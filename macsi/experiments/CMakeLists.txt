@@ -57,3 +57,11 @@ macsi_cc_test(
   DEPS macsi::experiments_loop macsi::experiments_evaluation
   TIMEOUT 300
 )
+
+# The command line with worker processes (one object each): a study of two objects, one push each.
+if(MACSI_BUILD_TESTS)
+  add_test(NAME cli.experiment_push_workers
+           COMMAND sh -c "rm -rf \"$1\" && \"$0\" experiment push --objects green_box,red_bear --trials 1 --jobs 2 --no-plots --quiet --out \"$1\""
+                   $<TARGET_FILE:macsi> ${PROJECT_BINARY_DIR}/cli_test_out/push_workers)
+  set_tests_properties(cli.experiment_push_workers PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "\"pushes\": 2")
+endif()
