@@ -43,6 +43,12 @@ caregiver::CaregiverConfig PushExperimentConfig::DefaultCaregiver() {
   return c;
 }
 
+appearance::AppearanceConfig PushExperimentConfig::DefaultAppearance() {
+  appearance::AppearanceConfig c;
+  c.recognition.new_view_likelihood = 0.10;
+  return c;
+}
+
 void PushExperimentConfig::Validate() const {
   if (trials < 1) Fail("push experiment config: trials must be >= 1, not ", trials);
   if (!(stroke_m > 0 && stroke_m < 0.15))
@@ -502,6 +508,14 @@ json SummariseObjectTrials(const json& trials, const RollingThresholds& threshol
   j["rolling_class"] = RollingClassName(s.rolling);
   j["trials"] = s.trials;
   j["measured"] = s.measured;
+  int lost = 0, unseen = 0;
+  for (const json& t : trials) {
+    const std::string note = t.value("note", "");
+    lost += note == "no object seen at post";
+    unseen += note.rfind("no object seen at pre", 0) == 0 || note.rfind("several objects seen at pre", 0) == 0;
+  }
+  j["lost_at_post"] = lost;       // out of the sensor's view after the push
+  j["not_alone_at_pre"] = unseen;  // not seen alone on the table before it (no push)
   j["perceived_vs_true_error_m"] = {{"x", s.perceived_vs_true_error.x()},
                                     {"y", s.perceived_vs_true_error.y()},
                                     {"z", s.perceived_vs_true_error.z()},
@@ -594,6 +608,7 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
   result["config"] = ToJson(config);
   result["config"]["objects"] = ids;
   result["objects"] = objects;
+  result["order"] = ids;  // the objects in catalogue (the paper's Fig. 8) order
   result["pushes"] = pushes;
   result["wall_s"] = wall_s;
   result["worker_wall_s"] = object_wall;
@@ -605,7 +620,9 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
   std::ostringstream oc;
   oc << "object,name,trials,measured,median_dx,q1_dx,q3_dx,median_dy,q1_dy,q3_dy,median_dz,q1_dz,q3_dz,"
         "view_change_rate,topple_rate,n_views,rolling_class,err_x_m,err_y_m,err_z_m\n";
-  for (const auto& [id, s] : objects.items()) {
+  for (const std::string& id : ids) {
+    if (!objects.contains(id)) continue;
+    const json& s = objects[id];
     oc << id << ",\"" << s["name"].get<std::string>() << "\"," << s["trials"] << "," << s["measured"];
     for (const char* a : {"x", "y", "z"})
       for (const char* k : {"median_d", "q1_d", "q3_d"}) oc << "," << s[std::string(k) + a].get<double>();
@@ -650,7 +667,9 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
   md << "| object | median Δx (m) | median Δy [q1, q3] (m) | median Δz (m) | main view changed | views | class "
         "| paper: class | paper: view change | error vs truth x / y (mm) |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& [id, s] : objects.items()) {
+  for (const std::string& id : ids) {
+    if (!objects.contains(id)) continue;
+    const json& s = objects[id];
     const auto it = PaperFigures().find(id);
     md << "| " << s["name"].get<std::string>() << " | " << Fixed(s["median_dx"].get<double>(), 3) << " | "
        << Fixed(s["median_dy"].get<double>(), 3) << " [" << Fixed(s["q1_dy"].get<double>(), 3) << ", "
@@ -662,13 +681,21 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
        << Fixed(1000 * s["perceived_vs_true_error_m"]["x"].get<double>(), 1) << " / "
        << Fixed(1000 * s["perceived_vs_true_error_m"]["y"].get<double>(), 1) << " |\n";
   }
+  md << "\nThe main view before a push is the view its pre image is learned as (the object's most probable "
+        "view when its likelihood reaches the new-view likelihood, "
+     << config.appearance.recognition.new_view_likelihood
+     << ", else a new view); after the push, the most probable of the object's views for the post image, "
+        "recognised before it is learned. Each object has its own appearance model; views counts its views at the "
+        "end.\n";
   md << "\nPaper (§III-A, Fig. 9, 13): z displacement negligible; the red bear's main view changes in < 5 % of "
         "pushes, the train's, chicken's and cubes' in > 60 %, the gray dog's and the bottle's in 20–30 %; median "
         "y displacement > 0.3 m: spherical (rolls), 0.15–0.3 m: cylinder or wheels (rolls along an axis), "
         "otherwise does not roll. The paper gives the classes as a figure; the \"paper: class\" column is the "
         "class its discussion assigns to each shape.\n\n";
-  md << "Median y displacement per resting side the caregiver chose (rolling objects roll on one side only):\n\n";
-  for (const auto& [id, s] : objects.items()) {
+  md << "Median y displacement per resting side the caregiver chose:\n\n";
+  for (const std::string& id : ids) {
+    if (!objects.contains(id)) continue;
+    const json& s = objects[id];
     md << "- " << s["name"].get<std::string>() << ":";
     for (const auto& [side, b] : s["by_side"].items())
       md << " " << side << " " << Fixed(b["median_dy"].get<double>(), 3) << " m (" << b["measured"] << " pushes, "
@@ -676,10 +703,15 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
          << Fixed(100 * b["view_change_rate"].get<double>(), 0) << " %);";
     md << "\n";
   }
-  md << "\nToppling (|Δz| > " << kToppleDz << " m):";
-  for (const auto& [id, s] : objects.items())
-    if (s["topple_rate"].get<double>() > 0)
-      md << " " << s["name"].get<std::string>() << " " << Fixed(100 * s["topple_rate"].get<double>(), 0) << " %;";
+  md << "\nPushes not measured (the object out of the sensor's view after the push):";
+  for (const std::string& id : ids)
+    if (objects.contains(id) && objects[id]["lost_at_post"].get<int>() > 0)
+      md << " " << objects[id]["name"].get<std::string>() << " " << objects[id]["lost_at_post"] << ";";
+  md << "\n\nToppling or standing up (|Δz| > " << kToppleDz << " m):";
+  for (const std::string& id : ids)
+    if (objects.contains(id) && objects[id]["topple_rate"].get<double>() > 0)
+      md << " " << objects[id]["name"].get<std::string>() << " "
+         << Fixed(100 * objects[id]["topple_rate"].get<double>(), 0) << " %;";
   md << "\n\nPerceived vs true displacement (the true visible-surface centroid from the segmentation render, "
         "for validation only): median absolute error "
      << Fixed(1000 * result["perceived_vs_true_error_m"]["x"].get<double>(), 1) << " mm in x, "

@@ -67,7 +67,12 @@ struct PushExperimentConfig {
   /// object alone on the table after one).
   int max_presents = 3;
   RollingThresholds rolling;
-  appearance::AppearanceConfig appearance;
+  /// The appearance module's defaults but for recognition.new_view_likelihood, 0.10 instead of
+  /// 0.25: an image of the same side of a toy slid or turned on the table matches the view
+  /// learned from it a moment before with a likelihood of about 0.1–0.2, so that at 0.25 every
+  /// pre and post image would start a view of its own (2 views a push) and the main view would
+  /// change at random among near-identical views.
+  appearance::AppearanceConfig appearance = DefaultAppearance();
   StillSceneConfig still;
   /// Where the caregiver puts the objects: x in [0.37, 0.45] m, y in [-0.13, -0.03] m (robot
   /// frame), within the right hand's reach, so that an object rolling 0.5 m along +y stays on
@@ -77,10 +82,14 @@ struct PushExperimentConfig {
   body::MujocoBodyConfig body;
 
   static caregiver::CaregiverConfig DefaultCaregiver();
+  static appearance::AppearanceConfig DefaultAppearance();
   void Validate() const;
 };
 
-/// Reads a YAML file of the config (every key optional; unknown keys are an error).
+/// Reads a YAML file of the config (every key optional; unknown keys are an error). The keys are
+/// the fields above; rolling thresholds as rolling_free_m and rolling_axis_m; `caregiver`,
+/// `action`, `body` and `appearance` maps as their modules read them (an `appearance` map starts
+/// from the module's defaults, new_view_likelihood 0.25 included).
 PushExperimentConfig ReadPushExperimentConfig(const std::filesystem::path& path);
 nlohmann::json ToJson(const PushExperimentConfig& config);
 

@@ -22,7 +22,9 @@ def main():
     with open(sys.argv[1]) as f:
         res = json.load(f)
     objs = res["objects"]
-    names = list(objs)
+    # the paper's order (Fig. 8) when the result gives it
+    names = [n for n in res.get("order", []) if n in objs] or list(objs)
+    labels = [objs[n].get("name", n) for n in names]
     out = sys.argv[2]
     os.makedirs(out, exist_ok=True)
     xs = range(len(names))
@@ -44,7 +46,7 @@ def main():
     axes[3].set_ylim(0, 100)
     axes[3].grid(alpha=0.3, axis="y")
     axes[3].set_xticks(list(xs))
-    axes[3].set_xticklabels(names, rotation=45, ha="right", fontsize=8)
+    axes[3].set_xticklabels(labels, rotation=45, ha="right", fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "fig9a_displacement.png"), dpi=120)
     plt.close(fig)
@@ -60,7 +62,7 @@ def main():
             label="views")
     ax2.set_ylabel("views learned")
     ax1.set_xticks(list(xs))
-    ax1.set_xticklabels(names, rotation=45, ha="right", fontsize=8)
+    ax1.set_xticklabels(labels, rotation=45, ha="right", fontsize=8)
     h1, l1 = ax1.get_legend_handles_labels()
     h2, l2 = ax2.get_legend_handles_labels()
     ax1.legend(h1 + h2, l1 + l2, fontsize=8, loc="upper left")
@@ -77,7 +79,7 @@ def main():
     ax.axhline(0.30, color="#d62728", ls="--", lw=1, label="0.30 m: rolls freely (spherical)")
     ax.axhline(0.15, color="#ff7f0e", ls="--", lw=1, label="0.15 m: rolls along an axis (cylinder, wheels)")
     ax.set_xticks(range(len(order)))
-    ax.set_xticklabels(order, rotation=45, ha="right", fontsize=8)
+    ax.set_xticklabels([objs[n].get("name", n) for n in order], rotation=45, ha="right", fontsize=8)
     ax.set_ylabel("median Δy after push-left (m)")
     ax.set_title("The rolling property discovered by pushing (cf. paper Fig. 13)")
     ax.legend(fontsize=8)
