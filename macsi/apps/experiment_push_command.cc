@@ -29,7 +29,7 @@ void AddExperimentPushCommand(CLI::App& experiment) {
       "push", "Experiment III-A: the push-left study (each object pushed --trials times; displacement, view "
               "changes, views and rolling class measured by the robot's perception)");
   auto* objects = cmd->add_option("--objects", opt->objects, "all, or comma-separated object ids")->capture_default_str();
-  cmd->add_option("--trials", opt->trials, "Pushes per object (default 30)");
+  auto* trials = cmd->add_option("--trials", opt->trials, "Pushes per object (default 30)");
   auto* seed = cmd->add_option("--seed", opt->seed, "Seed of the study")->capture_default_str();
   cmd->add_option("--jobs", opt->jobs, "Worker processes, one object each at a time (default: one per core; 1: "
                                        "everything in this process)");
@@ -41,7 +41,7 @@ void AddExperimentPushCommand(CLI::App& experiment) {
   cmd->add_flag("--save-frames", opt->save_frames, "Write each push's pre/post frames with perception drawn to OUT/objects/<id>/frames/");
   cmd->add_flag("--worker", opt->worker, "(internal) run the listed objects of the study in --out, as a worker process")
       ->group("");
-  cmd->callback([opt, objects, seed] {
+  cmd->callback([opt, objects, trials, seed] {
     experiments::PushExperimentConfig config;
     if (!opt->config.empty()) config = experiments::ReadPushExperimentConfig(opt->config);
     if (objects->count() > 0 || opt->config.empty()) {
@@ -54,7 +54,7 @@ void AddExperimentPushCommand(CLI::App& experiment) {
         if (config.objects.empty()) Fail("experiment push: --objects lists no object");
       }
     }
-    if (opt->trials > 0) config.trials = opt->trials;
+    if (trials->count() > 0) config.trials = opt->trials;
     if (seed->count() > 0 || opt->config.empty()) config.seed = opt->seed;
     const experiments::TrueCentroidProbe probe = experiments::TrueVisibleCentroid;
     if (opt->worker) {
@@ -70,7 +70,7 @@ void AddExperimentPushCommand(CLI::App& experiment) {
     options.jobs = opt->jobs;
     options.save_frames = opt->save_frames;
     if (!opt->config.empty()) options.worker_args.insert(options.worker_args.end(), {"--config", opt->config});
-    if (opt->trials > 0) options.worker_args.insert(options.worker_args.end(), {"--trials", std::to_string(opt->trials)});
+    if (trials->count() > 0) options.worker_args.insert(options.worker_args.end(), {"--trials", std::to_string(opt->trials)});
     if (seed->count() > 0) options.worker_args.insert(options.worker_args.end(), {"--seed", std::to_string(opt->seed)});
     const nlohmann::json result = experiments::RunPushExperiment(config, options);
     nlohmann::json brief = nlohmann::json::object();
