@@ -5,7 +5,7 @@ target_link_libraries(macsi PRIVATE macsi::common CLI11::CLI11)
 # The CLI is the outermost composition root: it links every module that exists.
 foreach(dep sim sim_ground_truth sim_world_query body action caregiver perception_motion
             perception_appearance perception_categories perception curiosity memory
-            experiments_loop experiments_evaluation experiments)
+            experiments_loop experiments_evaluation experiments experiments_distributed)
   if(TARGET macsi_${dep})
     target_link_libraries(macsi PRIVATE macsi::${dep})
   endif()

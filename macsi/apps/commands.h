@@ -3,9 +3,24 @@
 /// callback throws macsi::Error on bad input; main() prints it as one line and exits 1.
 /// `macsi bench <what>` subcommands register on the `bench` app passed to them.
 
+#include <filesystem>
+
 #include <CLI/CLI.hpp>
+#include <nlohmann/json_fwd.hpp>
+
+namespace macsi::experiments {
+struct CuriosityExperimentConfig;
+struct CuriosityModules;
+}  // namespace macsi::experiments
 
 namespace macsi::apps {
+
+/// One run of experiment III-B scored on its evaluation database (recorded first when absent):
+/// in-process when modules is null, else over the given modules (the distributed conductor,
+/// node_command.cc). Defined in experiment_command.cc.
+nlohmann::json RunCuriosityWithEvaluation(experiments::CuriosityExperimentConfig config,
+                                          const std::filesystem::path& out, bool resume, bool progress, bool plots,
+                                          bool save_frames, const experiments::CuriosityModules* modules);
 
 // Subcommands (one line each).
 void AddExperimentCommand(CLI::App& app);

@@ -45,8 +45,11 @@ void EnsureEvaluationDatabase(const fs::path& dir, const experiments::CuriosityE
   caregiver::RecordEvaluationDatabase(db, sim::LoadDefaultCatalogue(), dir);
 }
 
-nlohmann::json RunOne(experiments::CuriosityExperimentConfig config, const fs::path& out, bool resume,
-                      bool progress, bool plots, bool save_frames = false) {
+}  // namespace
+
+nlohmann::json RunCuriosityWithEvaluation(experiments::CuriosityExperimentConfig config, const fs::path& out,
+                                          bool resume, bool progress, bool plots, bool save_frames,
+                                          const experiments::CuriosityModules* modules) {
   const fs::path evaldb = config.evaldb.empty() ? out / "evaldb" : fs::path(config.evaldb);
   EnsureEvaluationDatabase(evaldb, config);
   config.evaldb = evaldb.string();
@@ -65,10 +68,9 @@ nlohmann::json RunOne(experiments::CuriosityExperimentConfig config, const fs::p
   options.evaluator = [&set, objects](const appearance::AppearanceModel& model) {
     return experiments::EvaluationJson(set.Evaluate(model), objects);
   };
-  return experiments::RunCuriosityExperiment(config, options);
+  return modules ? experiments::RunCuriosityExperiment(config, options, *modules)
+                 : experiments::RunCuriosityExperiment(config, options);
 }
-
-}  // namespace
 
 void AddExperimentCommand(CLI::App& app) {
   auto* exp = app.add_subcommand("experiment", "Run the paper's experiments");
@@ -115,7 +117,8 @@ void AddExperimentCommand(CLI::App& app) {
       config.strategy = opt->strategy;
       config.teacher = opt->teacher;
       config.seed = opt->seed;
-      const nlohmann::json summary = RunOne(config, out, resume, !opt->quiet, !opt->no_plots, opt->save_frames);
+      const nlohmann::json summary =
+          RunCuriosityWithEvaluation(config, out, resume, !opt->quiet, !opt->no_plots, opt->save_frames, nullptr);
       std::printf("%s\n", summary.dump(2).c_str());
       return;
     }

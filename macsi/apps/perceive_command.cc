@@ -18,6 +18,7 @@
 #include "macsi/common/file_io.h"
 #include "macsi/common/proprioception.h"
 #include "macsi/common/yaml_reader.h"
+#include "macsi/middleware/bag.h"
 #include "macsi/perception/categories/scene_perception.h"
 #include "macsi/perception/motion/config_io.h"
 #include "macsi/perception/motion/frame_sources.h"
@@ -56,12 +57,25 @@ OpenedSource OpenVideo(const std::string& file, const FrameSourceOptions& option
   return out;
 }
 
+// A rosbag2 bag of camera topics (`macsi record`): frames in time order, named by their index.
+OpenedSource OpenBag(const std::string& dir, const FrameSourceOptions&) {
+  OpenedSource out;
+  out.source = std::make_unique<middleware::BagRgbdSource>(dir);
+  out.frame_name = [](const RgbdFrame& f) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%06lld", static_cast<long long>(f.index));
+    return std::string(name);
+  };
+  return out;
+}
+
 // The source kinds of --source KIND:ARG, one line each. A simulated scene is one more line,
 // {"sim", OpenSim}, with an opener that also returns the robot's proprioception per frame.
 std::map<std::string, SourceOpener> SourceOpeners() {
   return {
       {"images", OpenImages},
       {"video", OpenVideo},
+      {"bag", OpenBag},
   };
 }
 
@@ -144,7 +158,9 @@ void AddPerceiveCommand(CLI::App& app) {
   auto o = std::make_shared<PerceiveOptions>();
   auto* cmd = app.add_subcommand(
       "perceive", "Proto-objects, entity tracking and robot/human/object categories over a recorded sequence");
-  cmd->add_option("--source", o->source, "images:DIR (rgb/ or colour images, optional depth/, camera.json) or video:FILE")
+  cmd->add_option("--source", o->source,
+                  "images:DIR (rgb/ or colour images, optional depth/, camera.json), video:FILE or bag:DIR "
+                  "(a rosbag2 bag of camera topics, `macsi record`)")
       ->required();
   cmd->add_option("--depth", o->depth_dir, "Folder of 16-bit millimetre depth PNGs (overrides DIR/depth)");
   cmd->add_option("--camera", o->camera_json, "camera.json (fx, fy, cx, cy[, T_robot_camera])");

@@ -26,8 +26,8 @@ macsi_cc_test(
 
 macsi_cc_library(
   NAME experiments_loop
-  HDRS curiosity_experiment.h design.h rendered_views.h
-  SRCS curiosity_experiment.cc design.cc rendered_views.cc
+  HDRS curiosity_experiment.h curiosity_modules.h design.h rendered_views.h
+  SRCS curiosity_experiment.cc curiosity_modules.cc design.cc rendered_views.cc
   DEPS macsi::experiments macsi::sim macsi::body_mujoco macsi::action
        macsi::caregiver macsi::perception_motion macsi::perception_appearance macsi::curiosity macsi::memory
 )
@@ -38,3 +38,32 @@ macsi_cc_test(
   DEPS macsi::experiments_loop macsi::experiments_evaluation
   TIMEOUT 900
 )
+
+# The same loop distributed: its modules as processes over the middleware (Fast DDS), and the
+# conductor's clients of them. Only built with the middleware.
+if(TARGET macsi_middleware_nodes)
+  macsi_cc_library(
+    NAME experiments_distributed
+    HDRS distributed/module_wire.h distributed/curiosity_nodes.h
+    SRCS distributed/module_wire.cc distributed/curiosity_nodes.cc
+    DEPS macsi::experiments_loop macsi::middleware_nodes
+  )
+  macsi_cc_test(
+    NAME experiments_distributed_wire_test
+    SRCS distributed/test/module_wire_test.cc
+    DEPS macsi::experiments_distributed
+  )
+endif()
+
+if(TARGET macsi_experiments_distributed AND MACSI_BUILD_TESTS)
+  macsi_cc_test(
+    NAME experiments_distributed_test
+    SRCS distributed/test/distributed_curiosity_test.cc
+    DEPS macsi::experiments_distributed macsi::experiments_evaluation macsi::caregiver
+    TIMEOUT 300
+  )
+  # the processes it launches are `macsi node ...`
+  add_dependencies(experiments_distributed_test macsi)
+  target_compile_definitions(experiments_distributed_test PRIVATE MACSI_BIN="$<TARGET_FILE:macsi>"
+                             MACSI_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+endif()

@@ -15,6 +15,7 @@
 #include "macsi/common/yaml_reader.h"
 #include "macsi/curiosity/competence.h"
 #include "macsi/curiosity/learner.h"
+#include "macsi/experiments/curiosity_modules.h"
 #include "macsi/experiments/progress.h"
 #include "macsi/experiments/run_files.h"
 #include "macsi/memory/episodic_memory.h"
@@ -72,8 +73,22 @@ CuriosityExperimentConfig WithDefaults() {
 }  // namespace
 
 CuriosityExperimentConfig ReadCuriosityExperimentConfig(const fs::path& path) {
+  return ReadCuriosityExperimentConfig(LoadYamlFile(path), path.string());
+}
+
+CuriosityExperimentConfig ReadCuriosityExperimentConfigText(const std::string& yaml, const std::string& context) {
+  YAML::Node node;
+  try {
+    node = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    Fail(context, ": malformed YAML: ", e.what());
+  }
+  return ReadCuriosityExperimentConfig(node, context);
+}
+
+CuriosityExperimentConfig ReadCuriosityExperimentConfig(const YAML::Node& node, const std::string& context) {
   CuriosityExperimentConfig c = WithDefaults();
-  YamlReader r(LoadYamlFile(path), path.string());
+  YamlReader r(node, context);
   r.Read("strategy", &c.strategy);
   r.Read("teacher", &c.teacher);
   r.Read("objects", &c.objects);
@@ -166,7 +181,7 @@ json MemoryToJson(const memory::Snapshot& s) {
   return {{"entities", ents}, {"task", s.current_task}, {"people", s.people_present}, {"step", s.step}};
 }
 
-void MemoryFromJson(const json& j, memory::EpisodicMemory& m) {
+void MemoryFromJson(const json& j, MemoryService& m) {
   if (j.empty()) return;
   for (const auto& e : j.at("entities")) {
     memory::EntityRecord r;
@@ -219,12 +234,25 @@ std::vector<Vec3> HomeHandPositions(const body::MujocoBodyConfig& config) {
 }
 
 json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const CuriosityRunOptions& options) {
+  const CuriosityExperimentConfig config = ResolveCuriosityConfig(config_in);
+  LocalRobot robot(config);
+  LocalPerception perception(config);
+  LocalCuriosity learner(config);
+  LocalMemory memory;
+  CuriosityModules modules{&robot, &perception, &learner, &memory};
+  return RunCuriosityExperiment(config, options, modules);
+}
+
+json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const CuriosityRunOptions& options,
+                            const CuriosityModules& modules) {
   const auto wall_start = std::chrono::steady_clock::now();
-  CuriosityExperimentConfig config = config_in;
-  config.curiosity.selection =
-      config.strategy == "random" ? curiosity::SelectionRule::kRandom : curiosity::SelectionRule::kSgimActs;
-  config.caregiver.teacher = caregiver::ParseTeacherProfile(config.teacher);
-  config.Validate();
+  const CuriosityExperimentConfig config = ResolveCuriosityConfig(config_in);
+  if (!modules.robot || !modules.perception || !modules.curiosity || !modules.memory)
+    Fail("curiosity experiment: a module is missing");
+  RobotInterface& robot = *modules.robot;
+  PerceptionService& perception = *modules.perception;
+  CuriosityService& learner = *modules.curiosity;
+  MemoryService& memory = *modules.memory;
   const fs::path out = options.out;
   EnsureDirectory(out);
   RunFiles files(out);
@@ -232,43 +260,26 @@ json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const Cu
     Fail("run folder ", out.string(), " holds a run already: give --resume to continue it, or another --out");
 
   if (!options.evaluator) Fail("curiosity experiment: no evaluator given");
-  const sim::ObjectCatalogue catalogue = sim::LoadDefaultCatalogue();
-  // the world: every object starts on the caregiver's shelf
-  sim::SceneSpec scene;
-  scene.seed = config.seed;
-  for (const auto& id : config.objects) scene.objects.push_back({id, std::nullopt, 0.0, ""});
-  auto world = sim::World::Create(scene, catalogue);
-
-  appearance::AppearanceModel model(config.appearance);
-  curiosity::CuriosityLearner learner(config.curiosity, config.objects, Rng::Stream(config.seed, "curiosity"));
-  memory::EpisodicMemory memory;
   LoopState state;
-  Rng caregiver_rng = Rng::Stream(config.seed, "caregiver");
-  std::string caregiver_state;
-
   if (options.resume && files.HasState()) {
     const RunFiles::State saved = files.LoadState();
-    world->RestoreState(saved.world);
-    model = appearance::AppearanceModel::Deserialize(saved.appearance, (out / "state").string());
-    learner.StateFromJson(saved.curiosity);
     state = LoopStateFromJson(saved.loop);
-    caregiver_state = saved.caregiver;
-    caregiver_rng.SetState(state.caregiver_rng);
+    robot.Restore({saved.world, saved.caregiver, state.caregiver_rng});
+    perception.RestoreModel(saved.appearance);
+    learner.RestoreState(saved.curiosity);
     MemoryFromJson(state.memory, memory);
     spdlog::info("resuming {} at step {} of {}", out.string(), state.next_step, config.steps);
   }
 
-  // what the robot knows of its own body at rest: its hands' home positions
-  std::vector<Vec3> home_hands;
-  {
-    body::MujocoBody body(*world, config.body);
-    const Proprioception p = body.Sense();
-    home_hands = {p.hand(Arm::kLeft).pose.translation(), p.hand(Arm::kRight).pose.translation()};
-  }
+  // the robot senses its body at rest once (its hands' home positions; perception then sets
+  // the hands apart with the proprioception of each look)
+  const std::vector<Vec3> home_hands = robot.HomeHands();
+  spdlog::debug("hands at rest: ({:.3f}, {:.3f}, {:.3f}), ({:.3f}, {:.3f}, {:.3f})", home_hands[0].x(),
+                home_hands[0].y(), home_hands[0].z(), home_hands[1].x(), home_hands[1].y(), home_hands[1].z());
   memory.SetPeoplePresent({"caregiver"});
 
   auto evaluate = [&](int step) {
-    json e = options.evaluator(model);
+    json e = perception.Evaluate(options.evaluator);
     e["step"] = step;
     state.evaluations.push_back(e);
   };
@@ -277,29 +288,23 @@ json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const Cu
   Progress progress("steps", config.steps, options.progress);
   progress.Update(state.next_step - 1);
   for (int step = state.next_step; step <= config.steps; ++step) {
-    // the modules acting in the world are attached afresh at every step boundary, so that a
-    // resumed run continues exactly as an uninterrupted one
-    body::MujocoBody body(*world, config.body);
-    action::ActionExecutor robot(body, config.action);
-    caregiver::Caregiver human(*world, config.caregiver);
-    if (!caregiver_state.empty()) human.RestoreState(caregiver_state);
-    TimeObserver observer;  // perception runs at the still moments (pre and post)
-
-    const curiosity::Choice choice = learner.Choose();
-    const std::string label = learner.task_name(choice.task);
-    const std::string strategy = learner.strategy_name(choice.strategy);
-    const std::string name = world->object_spec(label).name;
+    robot.BeginStep(step);
+    const Decision decision = learner.Choose();
+    const curiosity::Choice& choice = decision.choice;
+    const std::string& label = decision.task;
+    const std::string& strategy = decision.strategy;
+    const std::string name = robot.ObjectName(label);
     json rec = {{"step", step}, {"object", label}, {"strategy", strategy}, {"actor", ActorOf(strategy)},
                 {"mode", curiosity::ChoiceModeName(choice.mode)}, {"parameters", curiosity::ToJson(choice.parameters)},
-                {"interest", learner.InterestMapJson()}};
+                {"interest", decision.interest}};
     memory.SetTask(strategy + " " + label);
     memory.SetStep(step);
 
     // the object must be on the table and within reach: ask the caregiver for it
     auto look = [&]() {
-      const RgbdFrame frame = world->Render(sim::kOverheadCamera);
-      const Proprioception p = body.Sense();
-      return std::pair(frame, ObserveStillScene(frame, &p, home_hands, config.still));
+      StillLook l = robot.Look();
+      StillScene scene = perception.Observe(l);
+      return std::pair(std::move(l.frame), std::move(scene));
     };
     auto save = [&](const char* moment, const RgbdFrame& f, const StillScene& sc) {
       if (!options.save_frames) return;
@@ -311,11 +316,10 @@ json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const Cu
     auto [pre_frame, pre] = look();
     bool need_present = state.table_object != label || !pre.single() || !InBox(pre.single()->centroid_robot, config);
     if (need_present) {
-      robot.speaker().Say("Please, put the " + name + " on the table", world->time());
-      const caregiver::BehaviourOutcome put = human.Present(label, observer, caregiver_rng);
-      rec["present"] = caregiver::ToJson(put);
+      robot.Say("Please, put the " + name + " on the table");
+      rec["present"] = robot.Present(label);
       state.table_object = label;
-      world->StepFor(config.settle_s);
+      robot.Settle(config.settle_s);
       std::tie(pre_frame, pre) = look();
     }
     save("pre", pre_frame, pre);
@@ -324,10 +328,8 @@ json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const Cu
     json act;
     if (strategy == "ask_human") {
       const std::string request = choice.parameters.Discrete("request");
-      robot.speaker().Say("Show me the " + name, world->time());
-      const caregiver::BehaviourOutcome o = request == "show" ? human.Show(label, observer, caregiver_rng)
-                                                              : human.Manipulate(label, observer, caregiver_rng);
-      act = caregiver::ToJson(o);
+      robot.Say("Show me the " + name);
+      act = request == "show" ? robot.Show(label) : robot.Manipulate(label);
     } else if (const ObjectCandidate* target = pre.single()) {
       action::ActionRequest req;
       req.label = name;
@@ -339,33 +341,32 @@ json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const Cu
         req.type = "throw";
         req.params["drop_height"] = choice.parameters.Continuous("drop_height");
       }
-      act = action::ToJson(robot.Execute(req, observer));
+      act = robot.Execute(req);
       act["request"] = action::ToJson(req);
     } else {
       act = {{"skipped", pre.objects.empty() ? "no object entity at pre" : "several object entities at pre"}};
     }
     rec["action"] = act;
-    world->StepFor(config.settle_s);
+    robot.Settle(config.settle_s);
 
     // post: recognise first (competence), then learn under the name the robot asked for
     auto [post_frame, post] = look();
     save("post", post_frame, post);
     double gamma = config.curiosity.c1;
     if (const ObjectCandidate* obj = post.single()) {
-      const appearance::AppearanceInput input = AppearanceInputOf(post_frame, *obj);
-      const appearance::Recognition recognition = model.Recognize(input);
+      const appearance::Recognition recognition = perception.Recognize(0);
       const std::vector<curiosity::RankedLabel> ranked = Ranked(recognition);
       const curiosity::CompetenceResult c = curiosity::Competence(ranked, label, config.curiosity.c1);
       gamma = c.value;
       rec["recognition"] = RecognitionJson(recognition);
-      const appearance::LearnOutcome learned = model.Learn(input, label);
+      const appearance::LearnOutcome learned = perception.Learn(0, label);
       rec["learned"] = {{"learned", learned.learned}, {"view", learned.view}, {"new_view", learned.new_view}};
       memory::EntityRecord e = memory.EntityLabelled(label).value_or(memory::EntityRecord{});
-      if (e.id == 0) e.id = static_cast<int64_t>(memory.snapshot().entities.size()) + 1;
+      if (e.id == 0) e.id = static_cast<int64_t>(memory.Snapshot().entities.size()) + 1;
       e.category = memory::Category::kObject;
       e.label = label;
       e.position = obj->centroid_robot;
-      e.last_seen_s = world->time();
+      e.last_seen_s = robot.Time();
       e.on_table = true;
       if (learned.learned && std::find(e.view_ids.begin(), e.view_ids.end(), learned.view) == e.view_ids.end())
         e.view_ids.push_back(learned.view);
@@ -377,26 +378,19 @@ json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const Cu
     }
     rec["competence"] = gamma;
     learner.Report(choice.task, choice.strategy, gamma);
-    rec["sim_time_s"] = world->time();
+    rec["sim_time_s"] = robot.Time();
     state.steps.push_back(rec);
     if (step % config.eval_every == 0 || step == config.steps) evaluate(step);
 
     // the step boundary: save everything a resumed run needs
-    caregiver_state = human.SaveState();
+    const RobotState robot_state = robot.EndStep();
     state.next_step = step + 1;
-    state.caregiver_rng = caregiver_rng.State();
-    state.memory = MemoryToJson(memory.snapshot());
+    state.caregiver_rng = robot_state.caregiver_rng;
+    state.memory = MemoryToJson(memory.Snapshot());
     const double wall = state.wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     json saved_loop = LoopStateToJson(state);
     saved_loop["wall_s"] = wall;
-    // the modules leave the world before it is saved (their controllers are re-attached at the
-    // next step)
-    const std::string world_state = world->SaveState();
-    files.SaveState({world_state, model.Serialize(), learner.StateToJson(), caregiver_state, saved_loop});
-    // continue from the snapshot itself: restoring recomputes the derived quantities (positions
-    // of bodies, contacts) that MuJoCo otherwise leaves one physics step stale, exactly as a
-    // resumed run sees them
-    world->RestoreState(world_state);
+    files.SaveState({robot_state.world, perception.SaveModel(), learner.SaveState(), robot_state.caregiver, saved_loop});
     const json& last_eval = state.evaluations.back();
     files.WriteResults(ToJson(config), state.steps, state.evaluations, wall, config.objects);
     progress.Update(step, "correct " + std::to_string(last_eval["correct"].get<int>()) + "/" +

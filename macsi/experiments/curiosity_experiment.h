@@ -18,6 +18,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "macsi/action/executor.h"
 #include "macsi/body/mujoco_body.h"
@@ -61,6 +62,10 @@ struct CuriosityExperimentConfig {
 
 /// Reads a YAML file of the config (every key optional, unknown keys an error).
 CuriosityExperimentConfig ReadCuriosityExperimentConfig(const std::filesystem::path& path);
+/// The same from YAML text (a module process gets the file's text from the conductor) or a node;
+/// context names the source in error messages.
+CuriosityExperimentConfig ReadCuriosityExperimentConfigText(const std::string& yaml, const std::string& context);
+CuriosityExperimentConfig ReadCuriosityExperimentConfig(const YAML::Node& node, const std::string& context);
 nlohmann::json ToJson(const CuriosityExperimentConfig& config);
 
 /// Scores the current model on held-out data the loop never learns from. Supplied by the
@@ -83,5 +88,11 @@ std::vector<Vec3> HomeHandPositions(const body::MujocoBodyConfig& config);
 /// Runs (or resumes) one run; returns the summary object of result.json. Throws macsi::Error on
 /// bad input (config, missing or corrupt files).
 nlohmann::json RunCuriosityExperiment(const CuriosityExperimentConfig& config, const CuriosityRunOptions& options);
+
+struct CuriosityModules;
+/// The same run over modules wired elsewhere (curiosity_modules.h): the distributed run passes
+/// clients of the module processes. The in-process overload above passes the Local* modules.
+nlohmann::json RunCuriosityExperiment(const CuriosityExperimentConfig& config, const CuriosityRunOptions& options,
+                                      const CuriosityModules& modules);
 
 }  // namespace macsi::experiments

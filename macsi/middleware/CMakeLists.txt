@@ -19,8 +19,8 @@ macsi_cc_library(
 # the memory module over the middleware, and the node framework with the nodes that exist
 macsi_cc_library(
   NAME middleware_nodes
-  HDRS memory_service.h node.h
-  SRCS memory_service.cc node.cc
+  HDRS memory_service.h module_service.h node.h
+  SRCS memory_service.cc module_service.cc node.cc
   DEPS macsi::middleware macsi::memory
 )
 

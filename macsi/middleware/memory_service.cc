@@ -199,6 +199,16 @@ std::optional<std::optional<memory::EntityRecord>> MemoryClient::Entity(int64_t 
   return std::optional<memory::EntityRecord>(FromMessage(reply->entity));
 }
 
+std::optional<std::optional<memory::EntityRecord>> MemoryClient::EntityLabelled(const std::string& label) {
+  msg::MemoryRequest r;
+  r.op = msg::kMemoryGetLabelled;
+  r.text = label;
+  const auto reply = Call(std::move(r));
+  if (!reply || !reply->ok) return std::nullopt;
+  if (!reply->found) return std::optional<memory::EntityRecord>();
+  return std::optional<memory::EntityRecord>(FromMessage(reply->entity));
+}
+
 std::optional<memory::Snapshot> MemoryClient::Snapshot() {
   msg::MemoryRequest r;
   r.op = msg::kMemorySnapshot;

@@ -72,6 +72,7 @@ class MemoryClient {
   bool SetStep(int64_t step);
   /// Queries: nullopt on timeout; Entity() gives an empty optional inside when absent.
   std::optional<std::optional<memory::EntityRecord>> Entity(int64_t id);
+  std::optional<std::optional<memory::EntityRecord>> EntityLabelled(const std::string& label);
   std::optional<memory::Snapshot> Snapshot();
 
   /// Waits until the server's endpoints are matched.

@@ -459,5 +459,43 @@ void Read(CdrReader& r, MemoryReply* m) {
   r.Primitive(&m->step, "memory_reply.step");
 }
 
+void Write(CdrWriter& w, const ModuleRequest& m) {
+  w.String(m.client);
+  w.Primitive(m.sequence_number);
+  w.Primitive(m.step);
+  w.String(m.op);
+  w.String(m.arguments);
+  WriteSeq(w, m.images);
+  w.Bytes(m.state.data(), m.state.size());
+}
+void Read(CdrReader& r, ModuleRequest* m) {
+  r.String(&m->client, "module_request.client", 256);
+  r.Primitive(&m->sequence_number, "module_request.sequence_number");
+  r.Primitive(&m->step, "module_request.step");
+  r.String(&m->op, "module_request.op", 256);
+  r.String(&m->arguments, "module_request.arguments", 64u << 20);
+  ReadSeq(r, &m->images, "module_request.images", 32, 64);
+  r.Bytes(&m->state, "module_request.state", UINT32_MAX);
+}
+
+void Write(CdrWriter& w, const ModuleReply& m) {
+  w.String(m.client);
+  w.Primitive(m.sequence_number);
+  w.Bool(m.ok);
+  w.String(m.error);
+  w.String(m.results);
+  WriteSeq(w, m.images);
+  w.Bytes(m.state.data(), m.state.size());
+}
+void Read(CdrReader& r, ModuleReply* m) {
+  r.String(&m->client, "module_reply.client", 256);
+  r.Primitive(&m->sequence_number, "module_reply.sequence_number");
+  r.Bool(&m->ok, "module_reply.ok");
+  r.String(&m->error, "module_reply.error", 65536);
+  r.String(&m->results, "module_reply.results", 64u << 20);
+  ReadSeq(r, &m->images, "module_reply.images", 32, 64);
+  r.Bytes(&m->state, "module_reply.state", UINT32_MAX);
+}
+
 }  // namespace msg
 }  // namespace macsi::middleware

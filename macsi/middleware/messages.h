@@ -287,6 +287,32 @@ struct MemoryReply {
   bool operator==(const MemoryReply&) const = default;
 };
 
+/// A call to a module served over DDS (module_service.h): operation, JSON arguments, images,
+/// opaque state bytes.
+struct ModuleRequest {
+  static constexpr std::string_view kRosType = "macsi_msgs/msg/ModuleRequest";
+  std::string client;
+  uint64_t sequence_number = 0;
+  int64_t step = 0;
+  std::string op;
+  std::string arguments;  ///< JSON object
+  std::vector<Image> images;
+  std::vector<uint8_t> state;
+  bool operator==(const ModuleRequest&) const = default;
+};
+
+struct ModuleReply {
+  static constexpr std::string_view kRosType = "macsi_msgs/msg/ModuleReply";
+  std::string client;
+  uint64_t sequence_number = 0;
+  bool ok = false;
+  std::string error;
+  std::string results;  ///< JSON object
+  std::vector<Image> images;
+  std::vector<uint8_t> state;
+  bool operator==(const ModuleReply&) const = default;
+};
+
 // ---- codec ------------------------------------------------------------------------------------
 
 #define MACSI_MW_CODEC(T)            \
@@ -316,6 +342,8 @@ MACSI_MW_CODEC(StepClock)
 MACSI_MW_CODEC(EntityRecord)
 MACSI_MW_CODEC(MemoryRequest)
 MACSI_MW_CODEC(MemoryReply)
+MACSI_MW_CODEC(ModuleRequest)
+MACSI_MW_CODEC(ModuleReply)
 #undef MACSI_MW_CODEC
 
 /// Writes an image whose pixels live elsewhere (a cv::Mat): the same bytes as Write(Image)

@@ -1,0 +1,168 @@
+// Experiment III-B in-process and distributed (memory, sim, perception, curiosity and conductor
+// as processes over DDS, started by `macsi launch`'s launcher): the same result.json but for
+// wall time and paths. And a module process that dies stops the conductor, naming it.
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "macsi/caregiver/evaluation_database.h"
+#include "macsi/common/file_io.h"
+#include "macsi/experiments/curiosity_experiment.h"
+#include "macsi/experiments/evaluation/evaluation_set.h"
+#include "macsi/middleware/launch.h"
+#include "macsi/middleware/process.h"
+#include "macsi/sim/catalogue.h"
+
+namespace macsi::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr int kSteps = 3;
+
+class DistributedCuriosityTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new fs::path(fs::path(MACSI_TEST_BINARY_DIR) / ("distributed_test_" + std::to_string(::getpid())));
+    fs::remove_all(*root_);
+    fs::create_directories(*root_);
+    // a private DDS domain for this test process and its children
+    ::setenv("MACSI_DOMAIN_ID", std::to_string(1 + ::getpid() % 230).c_str(), 1);
+    caregiver::EvaluationDatabaseConfig db;
+    db.images = 5;
+    db.seed = 3;
+    caregiver::RecordEvaluationDatabase(db, sim::LoadDefaultCatalogue(), *root_ / "evaldb");
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*root_);
+    delete root_;
+  }
+
+  static CuriosityExperimentConfig Config() {
+    CuriosityExperimentConfig c;
+    c.curiosity.strategies = CuriosityExperimentConfig::DefaultStrategies();
+    c.steps = kSteps;
+    c.eval_every = 2;
+    c.seed = 5;
+    c.objects = {"gray_dog", "yellow_car"};
+    c.evaldb = (*root_ / "evaldb").string();
+    return c;
+  }
+
+  // result.json without wall time and paths
+  static json Comparable(const fs::path& run) {
+    json r = json::parse(ReadFile(run / "result.json"));
+    r["summary"].erase("wall_s");
+    r["config"].erase("evaldb");
+    return r;
+  }
+
+  // Writes the launch file of a distributed run into dir (out: dir/run).
+  static fs::path WriteLaunch(const fs::path& dir, int steps, double conductor_wait_s = 60) {
+    fs::create_directories(dir);
+    std::ofstream(dir / "memory.yaml") << "memory:\n  database: memory.db\n";
+    std::ofstream(dir / "conductor.yaml")
+        << "node:\n  required_peers: [sim, perception, curiosity, memory]\n  on_peer_death: stop\n"
+        << "conductor:\n  out: run\n  steps: " << steps << "\n  seed: 5\n  eval_every: 2\n"
+        << "  objects: [gray_dog, yellow_car]\n  evaldb: " << (*root_ / "evaldb").string()
+        << "\n  plots: false\n  wait_s: " << conductor_wait_s << "\n";
+    std::ofstream(dir / "launch.yaml") << "program: " << MACSI_BIN << "\nlog_dir: logs\nstop_timeout_s: 5\n"
+                                       << "processes:\n"
+                                       << "  - {name: memory, node: memory, config: memory.yaml, on_exit: ignore}\n"
+                                       << "  - {name: sim, node: sim, on_exit: ignore}\n"
+                                       << "  - {name: perception, node: perception, on_exit: ignore}\n"
+                                       << "  - {name: curiosity, node: curiosity, on_exit: ignore}\n"
+                                       << "  - {name: conductor, node: conductor, config: conductor.yaml}\n";
+    return dir / "launch.yaml";
+  }
+
+  static std::string Log(const fs::path& dir, const std::string& name) {
+    std::ifstream in(dir / "logs" / (name + ".log"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+
+  static fs::path* root_;
+};
+
+fs::path* DistributedCuriosityTest::root_ = nullptr;
+
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+TEST_F(DistributedCuriosityTest, DistributedRunGivesTheInProcessResults) {
+  const CuriosityExperimentConfig c = Config();
+  auto t0 = std::chrono::steady_clock::now();
+  {
+    const appearance::AppearanceModel extractor(c.appearance);
+    const EvaluationSet set(c.evaldb, extractor, c.still, HomeHandPositions(c.body));
+    CuriosityRunOptions o;
+    o.out = *root_ / "inproc";
+    o.progress = false;
+    o.plots = false;
+    o.evaluator = [&set, &c](const appearance::AppearanceModel& m) { return EvaluationJson(set.Evaluate(m), c.objects); };
+    RunCuriosityExperiment(c, o);
+  }
+  const double inproc_s = Seconds(t0);
+
+  const fs::path dir = *root_ / "dist";
+  t0 = std::chrono::steady_clock::now();
+  {
+    middleware::StopSignals stop;
+    middleware::Launcher launcher(middleware::ReadLaunchFile(WriteLaunch(dir, kSteps)));
+    EXPECT_EQ(launcher.Run(stop), 0) << Log(dir, "conductor");
+  }
+  const double dist_s = Seconds(t0);
+  std::printf("smoke run of %d steps: in-process %.1f s, distributed (5 processes, launch to stop) %.1f s\n", kSteps,
+              inproc_s, dist_s);
+  ASSERT_TRUE(fs::exists(dir / "run" / "result.json")) << Log(dir, "conductor");
+  const json a = Comparable(*root_ / "inproc");
+  const json b = Comparable(dir / "run");
+  EXPECT_EQ(a["steps"], b["steps"]);
+  EXPECT_EQ(a["evaluations"], b["evaluations"]);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(b["steps"].size(), static_cast<size_t>(kSteps));
+  // the memory node kept the episodic knowledge of the run
+  EXPECT_TRUE(fs::exists(dir / "memory.db"));
+  EXPECT_NE(Log(dir, "sim").find("node sim: stopped (Terminated)"), std::string::npos) << Log(dir, "sim");
+}
+
+TEST_F(DistributedCuriosityTest, ConductorStopsNamingAModuleThatDied) {
+  const fs::path dir = *root_ / "death";
+  middleware::StopSignals stop;
+  middleware::Launcher launcher(middleware::ReadLaunchFile(WriteLaunch(dir, 50)));
+  // kill the perception process once the run has completed a step
+  std::thread killer([&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    while (Seconds(t0) < 120 && !fs::exists(dir / "run" / "state.json"))
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const std::string pid_line = Log(dir, "perception");
+    std::smatch m;
+    if (std::regex_search(pid_line, m, std::regex("pid ([0-9]+)"))) ::kill(std::stoi(m[1]), SIGKILL);
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  const int status = launcher.Run(stop);
+  killer.join();
+  const std::string log = Log(dir, "conductor");
+  EXPECT_EQ(status, 3) << log;
+  EXPECT_NE(log.find("'perception'"), std::string::npos) << log;
+  EXPECT_LT(Seconds(t0), 120.0);
+  // the run folder keeps the completed steps
+  EXPECT_TRUE(fs::exists(dir / "run" / "result.json"));
+}
+
+}  // namespace
+}  // namespace macsi::experiments
