@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -140,26 +141,55 @@ TEST_F(DistributedCuriosityTest, DistributedRunGivesTheInProcessResults) {
   EXPECT_NE(Log(dir, "sim").find("node sim: stopped (Terminated)"), std::string::npos) << Log(dir, "sim");
 }
 
+// Seconds since midnight (local time) of a log line's "[YYYY-MM-DD HH:MM:SS.mmm]" stamp, or -1.
+double LogTimeOfDay(const std::string& line) {
+  std::smatch m;
+  if (!std::regex_search(line, m, std::regex("\\[\\d{4}-\\d\\d-\\d\\d (\\d\\d):(\\d\\d):(\\d\\d\\.\\d+)\\]")))
+    return -1;
+  return std::stoi(m[1]) * 3600.0 + std::stoi(m[2]) * 60.0 + std::stod(m[3]);
+}
+
+double TimeOfDay(std::chrono::system_clock::time_point t) {
+  const std::time_t tt = std::chrono::system_clock::to_time_t(t);
+  std::tm local{};
+  ::localtime_r(&tt, &local);
+  const double frac = std::chrono::duration<double>(t - std::chrono::system_clock::from_time_t(tt)).count();
+  return local.tm_hour * 3600.0 + local.tm_min * 60.0 + local.tm_sec + frac;
+}
+
 TEST_F(DistributedCuriosityTest, ConductorStopsNamingAModuleThatDied) {
   const fs::path dir = *root_ / "death";
   middleware::StopSignals stop;
   middleware::Launcher launcher(middleware::ReadLaunchFile(WriteLaunch(dir, 50)));
   // kill the perception process once the run has completed a step
+  std::chrono::system_clock::time_point killed_at{};
   std::thread killer([&] {
     const auto t0 = std::chrono::steady_clock::now();
     while (Seconds(t0) < 120 && !fs::exists(dir / "run" / "state.json"))
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     const std::string pid_line = Log(dir, "perception");
     std::smatch m;
-    if (std::regex_search(pid_line, m, std::regex("pid ([0-9]+)"))) ::kill(std::stoi(m[1]), SIGKILL);
+    if (std::regex_search(pid_line, m, std::regex("pid ([0-9]+)"))) {
+      killed_at = std::chrono::system_clock::now();
+      ::kill(std::stoi(m[1]), SIGKILL);
+    }
   });
-  const auto t0 = std::chrono::steady_clock::now();
   const int status = launcher.Run(stop);
   killer.join();
   const std::string log = Log(dir, "conductor");
   EXPECT_EQ(status, 3) << log;
+  ASSERT_NE(killed_at, std::chrono::system_clock::time_point{}) << "the run never completed a step";
+  // the conductor stops with a message naming the module, within 2 s of its death
+  std::istringstream lines(log);
+  std::string line, stopped;
+  while (std::getline(lines, line))
+    if (line.find("the run stopped") != std::string::npos) stopped = line;
+  ASSERT_FALSE(stopped.empty()) << log;
   EXPECT_NE(log.find("'perception'"), std::string::npos) << log;
-  EXPECT_LT(Seconds(t0), 120.0);
+  double noticed_s = LogTimeOfDay(stopped) - TimeOfDay(killed_at);
+  if (noticed_s < -43200) noticed_s += 86400;  // past midnight
+  std::printf("perception killed: the conductor stopped %.2f s later\n%s\n", noticed_s, stopped.c_str());
+  EXPECT_LT(noticed_s, 2.0) << log;
   // the run folder keeps the completed steps
   EXPECT_TRUE(fs::exists(dir / "run" / "result.json"));
 }

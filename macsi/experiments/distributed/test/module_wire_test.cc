@@ -60,7 +60,7 @@ StillLook SomeLook() {
   return l;
 }
 
-TEST(ModuleWireTest, LookIsExact) {
+TEST(DistributedModuleWire, LookIsExact) {
   const StillLook a = SomeLook();
   Payload p;
   PutLook(a, &p);
@@ -80,7 +80,7 @@ TEST(ModuleWireTest, LookIsExact) {
   }
 }
 
-TEST(ModuleWireTest, FrameWithoutDepth) {
+TEST(DistributedModuleWire, FrameWithoutDepth) {
   StillLook a = SomeLook();
   a.frame.depth = cv::Mat();
   Payload p;
@@ -88,7 +88,7 @@ TEST(ModuleWireTest, FrameWithoutDepth) {
   EXPECT_TRUE(GetLook(ThroughReply(std::move(p))).frame.depth.empty());
 }
 
-TEST(ModuleWireTest, SceneIsExact) {
+TEST(DistributedModuleWire, SceneIsExact) {
   StillScene a;
   a.table_found = true;
   for (int i = 0; i < 2; ++i) {
@@ -116,7 +116,7 @@ TEST(ModuleWireTest, SceneIsExact) {
   }
 }
 
-TEST(ModuleWireTest, RecognitionDecisionAndRequest) {
+TEST(DistributedModuleWire, RecognitionDecisionAndRequest) {
   appearance::Recognition r;
   r.views = {{3, 1, "gray_dog", 0.1 / 3, 2}, {7, 2, "cubes", 1e-300, 1}};
   r.entities = {{1, "gray_dog", 0.7 / 3, 2}};
