@@ -61,7 +61,7 @@ int ConductorNodeMain(middleware::NodeContext& ctx) {
 
   // a signal, or the death of a module the node requires, stops the run at the next call
   const auto check = [&ctx] {
-    if (!ctx.stop_requested()) return;
+    if (ctx.Sleep(0)) return;  // takes a pending signal
     if (ctx.exit_status() == 3) Fail("a module the conductor requires is gone (see above)");
     Fail("stopped by a signal");
   };

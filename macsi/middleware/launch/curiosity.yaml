@@ -7,7 +7,7 @@
 # the repository). Ctrl-C stops every process; `resume: true` in curiosity_conductor.yaml
 # continues the run from its last completed step.
 log_dir: ../../../out/launch_curiosity/logs
-stop_timeout_s: 5
+stop_timeout_s: 20      # the conductor stops at its next call (an evaluation may take a while)
 processes:
   # the modules wait for calls; if one dies the conductor reports it and the launch stops
   - {name: memory, node: memory, config: curiosity_memory.yaml, on_exit: ignore}
