@@ -29,6 +29,8 @@ if(MACSI_BUILD_TESTS)
   add_test(NAME cli.missing_scene_file COMMAND ${expect} "scene.*(not exist|No such)"
            $<TARGET_FILE:macsi> render --scene ${td}/no_such_scene.yaml --out ${cli_out}/e)
   add_test(NAME cli.render_scene COMMAND $<TARGET_FILE:macsi> render --scene ${td}/good_scene.yaml --out ${cli_out}/f)
+  add_test(NAME cli.perceive_missing_bag COMMAND ${expect} "bag: .*no_such_bag is neither a bag folder"
+           $<TARGET_FILE:macsi> perceive --source bag:${td}/no_such_bag --out ${cli_out}/g)
   add_test(NAME cli.help COMMAND $<TARGET_FILE:macsi> --help)
   set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "render")
 endif()

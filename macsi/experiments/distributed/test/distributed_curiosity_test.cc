@@ -20,6 +20,7 @@
 #include "macsi/common/file_io.h"
 #include "macsi/experiments/curiosity_experiment.h"
 #include "macsi/experiments/evaluation/evaluation_set.h"
+#include "macsi/middleware/bag.h"
 #include "macsi/middleware/launch.h"
 #include "macsi/middleware/process.h"
 #include "macsi/sim/catalogue.h"
@@ -70,7 +71,8 @@ class DistributedCuriosityTest : public ::testing::Test {
   }
 
   // Writes the launch file of a distributed run into dir (out: dir/run).
-  static fs::path WriteLaunch(const fs::path& dir, int steps, double conductor_wait_s = 60) {
+  // With record, a `macsi record` process records the camera topics into dir/bag.
+  static fs::path WriteLaunch(const fs::path& dir, int steps, bool record = false, double conductor_wait_s = 60) {
     fs::create_directories(dir);
     std::ofstream(dir / "memory.yaml") << "memory:\n  database: memory.db\n";
     std::ofstream(dir / "conductor.yaml")
@@ -79,12 +81,18 @@ class DistributedCuriosityTest : public ::testing::Test {
         << "  objects: [gray_dog, yellow_car]\n  evaldb: " << (*root_ / "evaldb").string()
         << "\n  plots: false\n  wait_s: " << conductor_wait_s << "\n";
     std::ofstream(dir / "launch.yaml") << "program: " << MACSI_BIN << "\nlog_dir: logs\nstop_timeout_s: 5\n"
-                                       << "processes:\n"
-                                       << "  - {name: memory, node: memory, config: memory.yaml, on_exit: ignore}\n"
-                                       << "  - {name: sim, node: sim, on_exit: ignore}\n"
-                                       << "  - {name: perception, node: perception, on_exit: ignore}\n"
-                                       << "  - {name: curiosity, node: curiosity, on_exit: ignore}\n"
-                                       << "  - {name: conductor, node: conductor, config: conductor.yaml}\n";
+                                       << "processes:\n";
+    if (record)
+      std::ofstream(dir / "launch.yaml", std::ios::app)
+          << "  - {name: record, on_exit: ignore, command: [" << MACSI_BIN << ", record, --out, "
+          << (dir / "bag").string() << ", --topics, camera/color/image_raw, camera/depth/image_raw, "
+          << "camera/color/camera_info, camera/frame_info]}\n";
+    std::ofstream(dir / "launch.yaml", std::ios::app)
+        << "  - {name: memory, node: memory, config: memory.yaml, on_exit: ignore}\n"
+        << "  - {name: sim, node: sim, on_exit: ignore}\n"
+        << "  - {name: perception, node: perception, on_exit: ignore}\n"
+        << "  - {name: curiosity, node: curiosity, on_exit: ignore}\n"
+        << "  - {name: conductor, node: conductor, config: conductor.yaml, delay_s: " << (record ? 1 : 0) << "}\n";
     return dir / "launch.yaml";
   }
 
@@ -123,7 +131,7 @@ TEST_F(DistributedCuriosityTest, DistributedRunGivesTheInProcessResults) {
   t0 = std::chrono::steady_clock::now();
   {
     middleware::StopSignals stop;
-    middleware::Launcher launcher(middleware::ReadLaunchFile(WriteLaunch(dir, kSteps)));
+    middleware::Launcher launcher(middleware::ReadLaunchFile(WriteLaunch(dir, kSteps, /*record=*/true)));
     EXPECT_EQ(launcher.Run(stop), 0) << Log(dir, "conductor");
   }
   const double dist_s = Seconds(t0);
@@ -139,6 +147,16 @@ TEST_F(DistributedCuriosityTest, DistributedRunGivesTheInProcessResults) {
   // the memory node kept the episodic knowledge of the run
   EXPECT_TRUE(fs::exists(dir / "memory.db"));
   EXPECT_NE(Log(dir, "sim").find("node sim: stopped (Terminated)"), std::string::npos) << Log(dir, "sim");
+  // the sim published every look on the camera topics: the recorded bag replays them (at least
+  // the pre and post looks of each step)
+  middleware::BagRgbdSource bag(dir / "bag");
+  int frames = 0;
+  while (std::optional<RgbdFrame> f = bag.Next()) {
+    EXPECT_EQ(f->bgr.size(), cv::Size(640, 480));
+    EXPECT_FALSE(f->depth.empty());
+    ++frames;
+  }
+  EXPECT_GE(frames, 2 * kSteps) << Log(dir, "record");
 }
 
 // Seconds since midnight (local time) of a log line's "[YYYY-MM-DD HH:MM:SS.mmm]" stamp, or -1.
