@@ -108,7 +108,7 @@ wire::Payload WithJson(json j) {
 
 class RemoteRobot final : public RobotInterface {
  public:
-  explicit RemoteRobot(Remote& r) : r_(r) {}
+  RemoteRobot(Remote& r, mw::Participant& p) : r_(r), clock_(p, "experiment/step_clock") {}
   std::vector<Vec3> HomeHands() override {
     std::vector<Vec3> out;
     for (const json& h : r_.Call("home_hands").json.at("hands"))
@@ -120,7 +120,7 @@ class RemoteRobot final : public RobotInterface {
   }
   void BeginStep(int step) override {
     r_.set_step(step);
-    r_.Call("begin_step", WithJson({{"step", step}}));
+    Tick(step, "begin", r_.Call("begin_step", WithJson({{"step", step}})));
   }
   StillLook Look() override { return wire::GetLook(r_.Call("look")); }
   void Say(const std::string& text) override { r_.Call("say", WithJson({{"text", text}})); }
@@ -134,6 +134,7 @@ class RemoteRobot final : public RobotInterface {
   double Time() override { return r_.Call("time").json.at("time_s").get<double>(); }
   RobotState EndStep() override {
     const wire::Payload p = r_.Call("end_step");
+    Tick(step_, "end", p);
     return {p.state, p.json.at("caregiver").get<std::string>(), p.json.at("caregiver_rng").get<std::string>()};
   }
   void Restore(const RobotState& s) override {
@@ -146,7 +147,18 @@ class RemoteRobot final : public RobotInterface {
   json Behaviour(const char* op, const std::string& label) {
     return r_.Call(op, WithJson({{"label", label}})).json.at("outcome");
   }
+  // the step clock, for observers and recordings (the calls carry the step themselves)
+  void Tick(int step, const char* phase, const wire::Payload& reply) {
+    step_ = step;
+    msg::StepClock m;
+    m.step = step;
+    m.phase = phase;
+    m.sim_time = msg::TimeFromSeconds(reply.json.at("time_s").get<double>());
+    clock_.Publish(m);
+  }
   Remote& r_;
+  mw::Publisher<msg::StepClock> clock_;
+  int step_ = 0;
 };
 
 class RemotePerception final : public PerceptionService {
@@ -260,7 +272,7 @@ struct DistributedModules::Impl {
         perception(p, "perception", n.perception, check),
         curiosity(p, "curiosity", n.curiosity, check),
         memory(p, n.memory, check),
-        robot_client(sim),
+        robot_client(sim, p),
         perception_client(perception),
         curiosity_client(curiosity) {}
   Remote sim, perception, curiosity;
@@ -327,6 +339,7 @@ int SimNodeMain(mw::NodeContext& ctx) {
       out.json["name"] = robot->ObjectName(in.json.at("label").get<std::string>());
     } else if (op == "begin_step") {
       robot->BeginStep(in.json.at("step").get<int>());
+      out.json["time_s"] = robot->Time();
     } else if (op == "look") {
       const StillLook look = robot->Look();
       if (frames) frames->Publish(look.frame);
@@ -350,6 +363,7 @@ int SimNodeMain(mw::NodeContext& ctx) {
       out.state = s.world;
       out.json["caregiver"] = s.caregiver;
       out.json["caregiver_rng"] = s.caregiver_rng;
+      out.json["time_s"] = robot->Time();
     } else if (op == "restore") {
       robot->Restore({in.state, in.json.at("caregiver").get<std::string>(), in.json.at("caregiver_rng").get<std::string>()});
     } else {

@@ -19,8 +19,9 @@
 /// they answer with the resolved config, which the conductor checks against its own.
 ///
 /// For observers and recordings (`macsi record`), the sim node also publishes every look on the
-/// camera and proprioception topics (sensor_topics.h) and the curiosity node its choices and
-/// competences (curiosity/choice, curiosity/competence); nothing depends on them.
+/// camera and proprioception topics (sensor_topics.h), the curiosity node its choices and
+/// competences (curiosity/choice, curiosity/competence), and the conductor the step clock
+/// (experiment/step_clock: begin and end of each step, simulated time); nothing depends on them.
 
 #include <functional>
 #include <memory>
