@@ -46,7 +46,7 @@ macsi_cc_test(
   DEPS macsi::middleware
 )
 
-foreach(t transport memory_node launch bag multihost)
+foreach(t transport memory_node launch bag multihost module_service)
   macsi_cc_test(
     NAME middleware_${t}_test
     SRCS test/${t}_test.cc
