@@ -11,7 +11,6 @@
 
 #include "macsi/common/error.h"
 #include "macsi/common/file_io.h"
-#include "macsi/common/time_observer.h"
 #include "macsi/common/yaml_reader.h"
 #include "macsi/curiosity/competence.h"
 #include "macsi/curiosity/learner.h"

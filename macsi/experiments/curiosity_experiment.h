@@ -5,9 +5,11 @@
 /// or a biased teacher, and is evaluated on a database of whole RGB-D images it never learns
 /// from.
 ///
-/// The loop is one composition root wiring, in-process: the simulated world, the robot body and
-/// its action executor, the caregiver, still-scene perception, the appearance model, the
-/// curiosity learner and the episodic memory. The only label the robot gets is the name of the
+/// The loop drives its modules through the interfaces of curiosity_modules.h: the simulated
+/// world with the robot body, its action executor and the caregiver; still-scene perception and
+/// the appearance model; the curiosity learner; the episodic memory. In-process (the default)
+/// they are the modules themselves; the distributed run passes clients of the module processes
+/// (macsi/experiments/distributed/) and gets the same results. The only label the robot gets is the name of the
 /// object it asked for. Runs are resumable: the state of every module is saved at each step
 /// boundary, and a resumed run gives the same results as an uninterrupted one.
 
