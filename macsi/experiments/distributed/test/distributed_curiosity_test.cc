@@ -1,6 +1,7 @@
 // Experiment III-B in-process and distributed (memory, sim, perception, curiosity and conductor
 // as processes over DDS, started by `macsi launch`'s launcher): the same result.json but for
-// wall time and paths. And a module process that dies stops the conductor, naming it.
+// wall time and paths. And a module process that dies stops the conductor, naming it; the run
+// launched again resumes and ends as an uninterrupted one.
 #include <signal.h>
 #include <unistd.h>
 
@@ -72,14 +73,14 @@ class DistributedCuriosityTest : public ::testing::Test {
 
   // Writes the launch file of a distributed run into dir (out: dir/run).
   // With record, a `macsi record` process records the camera topics into dir/bag.
-  static fs::path WriteLaunch(const fs::path& dir, int steps, bool record = false, double conductor_wait_s = 60) {
+  static fs::path WriteLaunch(const fs::path& dir, int steps, bool record = false, bool resume = false) {
     fs::create_directories(dir);
     std::ofstream(dir / "memory.yaml") << "memory:\n  database: memory.db\n";
     std::ofstream(dir / "conductor.yaml")
         << "node:\n  required_peers: [sim, perception, curiosity, memory]\n  on_peer_death: stop\n"
         << "conductor:\n  out: run\n  steps: " << steps << "\n  seed: 5\n  eval_every: 2\n"
         << "  objects: [gray_dog, yellow_car]\n  evaldb: " << (*root_ / "evaldb").string()
-        << "\n  plots: false\n  wait_s: " << conductor_wait_s << "\n";
+        << "\n  plots: false\n  resume: " << (resume ? "true" : "false") << "\n";
     std::ofstream(dir / "launch.yaml") << "program: " << MACSI_BIN << "\nlog_dir: logs\nstop_timeout_s: 5\n"
                                        << "processes:\n";
     if (record)
@@ -112,19 +113,22 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The in-process run of Config() into out.
+void RunInProcess(const CuriosityExperimentConfig& c, const fs::path& out) {
+  const appearance::AppearanceModel extractor(c.appearance);
+  const EvaluationSet set(c.evaldb, extractor, c.still, HomeHandPositions(c.body));
+  CuriosityRunOptions o;
+  o.out = out;
+  o.progress = false;
+  o.plots = false;
+  o.evaluator = [&set, &c](const appearance::AppearanceModel& m) { return EvaluationJson(set.Evaluate(m), c.objects); };
+  RunCuriosityExperiment(c, o);
+}
+
 TEST_F(DistributedCuriosityTest, DistributedRunGivesTheInProcessResults) {
   const CuriosityExperimentConfig c = Config();
   auto t0 = std::chrono::steady_clock::now();
-  {
-    const appearance::AppearanceModel extractor(c.appearance);
-    const EvaluationSet set(c.evaldb, extractor, c.still, HomeHandPositions(c.body));
-    CuriosityRunOptions o;
-    o.out = *root_ / "inproc";
-    o.progress = false;
-    o.plots = false;
-    o.evaluator = [&set, &c](const appearance::AppearanceModel& m) { return EvaluationJson(set.Evaluate(m), c.objects); };
-    RunCuriosityExperiment(c, o);
-  }
+  RunInProcess(c, *root_ / "inproc");
   const double inproc_s = Seconds(t0);
 
   const fs::path dir = *root_ / "dist";
@@ -175,7 +179,7 @@ double TimeOfDay(std::chrono::system_clock::time_point t) {
   return local.tm_hour * 3600.0 + local.tm_min * 60.0 + local.tm_sec + frac;
 }
 
-TEST_F(DistributedCuriosityTest, ConductorStopsNamingAModuleThatDied) {
+TEST_F(DistributedCuriosityTest, ConductorStopsNamingAModuleThatDiedAndTheRunResumes) {
   const fs::path dir = *root_ / "death";
   middleware::StopSignals stop;
   middleware::Launcher launcher(middleware::ReadLaunchFile(WriteLaunch(dir, 50)));
@@ -208,8 +212,17 @@ TEST_F(DistributedCuriosityTest, ConductorStopsNamingAModuleThatDied) {
   if (noticed_s < -43200) noticed_s += 86400;  // past midnight
   std::printf("perception killed: the conductor stopped %.2f s later\n%s\n", noticed_s, stopped.c_str());
   EXPECT_LT(noticed_s, 2.0) << log;
-  // the run folder keeps the completed steps
-  EXPECT_TRUE(fs::exists(dir / "run" / "result.json"));
+  // the run folder keeps the completed steps (the kill came before a second step could end)
+  ASSERT_TRUE(fs::exists(dir / "run" / "result.json"));
+  EXPECT_EQ(json::parse(ReadFile(dir / "run" / "result.json"))["steps"].size(), 1u);
+
+  // launched again with resume, the run continues: the same results as uninterrupted
+  {
+    middleware::Launcher again(middleware::ReadLaunchFile(WriteLaunch(dir, kSteps, false, /*resume=*/true)));
+    EXPECT_EQ(again.Run(stop), 0) << Log(dir, "conductor");
+  }
+  RunInProcess(Config(), *root_ / "inproc_for_resume");
+  EXPECT_EQ(Comparable(*root_ / "inproc_for_resume"), Comparable(dir / "run"));
 }
 
 }  // namespace
