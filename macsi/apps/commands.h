@@ -17,7 +17,8 @@ namespace macsi::apps {
 
 /// One run of experiment III-B scored on its evaluation database (recorded first when absent):
 /// in-process when modules is null, else over the given modules (the distributed conductor,
-/// node_command.cc). Defined in experiment_command.cc.
+/// node_command.cc, which logs each step instead of a progress bar). Defined in
+/// experiment_command.cc.
 nlohmann::json RunCuriosityWithEvaluation(experiments::CuriosityExperimentConfig config,
                                           const std::filesystem::path& out, bool resume, bool progress, bool plots,
                                           bool save_frames, const experiments::CuriosityModules* modules);

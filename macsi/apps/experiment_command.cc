@@ -64,6 +64,7 @@ nlohmann::json RunCuriosityWithEvaluation(experiments::CuriosityExperimentConfig
   options.progress = progress;
   options.plots = plots;
   options.save_frames = save_frames;
+  options.log_steps = modules != nullptr;
   const std::vector<std::string> objects = config.objects;
   options.evaluator = [&set, objects](const appearance::AppearanceModel& model) {
     return experiments::EvaluationJson(set.Evaluate(model), objects);

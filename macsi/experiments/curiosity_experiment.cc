@@ -391,6 +391,9 @@ json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const Cu
     saved_loop["wall_s"] = wall;
     files.SaveState({robot_state.world, perception.SaveModel(), learner.SaveState(), robot_state.caregiver, saved_loop});
     const json& last_eval = state.evaluations.back();
+    if (options.log_steps)
+      spdlog::info("step {}/{}: {} {}, competence {:.3f}, correct {}/{}", step, config.steps, strategy, label, gamma,
+                   last_eval["correct"].get<int>(), last_eval["total"].get<int>());
     files.WriteResults(ToJson(config), state.steps, state.evaluations, wall, config.objects);
     progress.Update(step, "correct " + std::to_string(last_eval["correct"].get<int>()) + "/" +
                               std::to_string(last_eval["total"].get<int>()));

@@ -82,6 +82,7 @@ struct CuriosityRunOptions {
   bool progress = true;       ///< progress bar on stderr
   bool plots = true;          ///< write the PNG figures at the end
   bool save_frames = false;   ///< write the pre/post frames with perception drawn to frames/
+  bool log_steps = false;     ///< one log line per step (for runs logging to a file)
 };
 
 /// The robot's hand positions at its rest posture (robot frame), as its body senses them.
