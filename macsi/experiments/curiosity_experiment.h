@@ -5,9 +5,11 @@
 /// or a biased teacher, and is evaluated on a database of whole RGB-D images it never learns
 /// from.
 ///
-/// The loop is one composition root wiring, in-process: the simulated world, the robot body and
-/// its action executor, the caregiver, still-scene perception, the appearance model, the
-/// curiosity learner and the episodic memory. The only label the robot gets is the name of the
+/// The loop drives its modules through the interfaces of curiosity_modules.h: the simulated
+/// world with the robot body, its action executor and the caregiver; still-scene perception and
+/// the appearance model; the curiosity learner; the episodic memory. In-process (the default)
+/// they are the modules themselves; the distributed run passes clients of the module processes
+/// (macsi/experiments/distributed/) and gets the same results. The only label the robot gets is the name of the
 /// object it asked for. Runs are resumable: the state of every module is saved at each step
 /// boundary, and a resumed run gives the same results as an uninterrupted one.
 
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "macsi/action/executor.h"
 #include "macsi/body/mujoco_body.h"
@@ -61,6 +64,10 @@ struct CuriosityExperimentConfig {
 
 /// Reads a YAML file of the config (every key optional, unknown keys an error).
 CuriosityExperimentConfig ReadCuriosityExperimentConfig(const std::filesystem::path& path);
+/// The same from YAML text (a module process gets the file's text from the conductor) or a node;
+/// context names the source in error messages.
+CuriosityExperimentConfig ReadCuriosityExperimentConfigText(const std::string& yaml, const std::string& context);
+CuriosityExperimentConfig ReadCuriosityExperimentConfig(const YAML::Node& node, const std::string& context);
 nlohmann::json ToJson(const CuriosityExperimentConfig& config);
 
 /// Scores the current model on held-out data the loop never learns from. Supplied by the
@@ -75,6 +82,7 @@ struct CuriosityRunOptions {
   bool progress = true;       ///< progress bar on stderr
   bool plots = true;          ///< write the PNG figures at the end
   bool save_frames = false;   ///< write the pre/post frames with perception drawn to frames/
+  bool log_steps = false;     ///< one log line per step (for runs logging to a file)
 };
 
 /// The robot's hand positions at its rest posture (robot frame), as its body senses them.
@@ -83,5 +91,11 @@ std::vector<Vec3> HomeHandPositions(const body::MujocoBodyConfig& config);
 /// Runs (or resumes) one run; returns the summary object of result.json. Throws macsi::Error on
 /// bad input (config, missing or corrupt files).
 nlohmann::json RunCuriosityExperiment(const CuriosityExperimentConfig& config, const CuriosityRunOptions& options);
+
+struct CuriosityModules;
+/// The same run over modules wired elsewhere (curiosity_modules.h): the distributed run passes
+/// clients of the module processes. The in-process overload above passes the Local* modules.
+nlohmann::json RunCuriosityExperiment(const CuriosityExperimentConfig& config, const CuriosityRunOptions& options,
+                                      const CuriosityModules& modules);
 
 }  // namespace macsi::experiments

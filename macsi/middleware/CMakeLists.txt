@@ -19,8 +19,8 @@ macsi_cc_library(
 # the memory module over the middleware, and the node framework with the nodes that exist
 macsi_cc_library(
   NAME middleware_nodes
-  HDRS memory_service.h node.h
-  SRCS memory_service.cc node.cc
+  HDRS memory_service.h module_service.h node.h
+  SRCS memory_service.cc module_service.cc node.cc
   DEPS macsi::middleware macsi::memory
 )
 
@@ -46,7 +46,7 @@ macsi_cc_test(
   DEPS macsi::middleware
 )
 
-foreach(t transport memory_node launch bag multihost)
+foreach(t transport memory_node launch bag multihost module_service)
   macsi_cc_test(
     NAME middleware_${t}_test
     SRCS test/${t}_test.cc
