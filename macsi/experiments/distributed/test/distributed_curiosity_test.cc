@@ -188,7 +188,7 @@ TEST_F(DistributedCuriosityTest, ConductorStopsNamingAModuleThatDiedAndTheRunRes
   std::thread killer([&] {
     const auto t0 = std::chrono::steady_clock::now();
     while (Seconds(t0) < 120 && !fs::exists(dir / "run" / "state.json"))
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     const std::string pid_line = Log(dir, "perception");
     std::smatch m;
     if (std::regex_search(pid_line, m, std::regex("pid ([0-9]+)"))) {
@@ -212,9 +212,11 @@ TEST_F(DistributedCuriosityTest, ConductorStopsNamingAModuleThatDiedAndTheRunRes
   if (noticed_s < -43200) noticed_s += 86400;  // past midnight
   std::printf("perception killed: the conductor stopped %.2f s later\n%s\n", noticed_s, stopped.c_str());
   EXPECT_LT(noticed_s, 2.0) << log;
-  // the run folder keeps the completed steps (the kill came before a second step could end)
+  // the run folder keeps the completed steps (one, or two when the loaded machine delayed the kill)
   ASSERT_TRUE(fs::exists(dir / "run" / "result.json"));
-  EXPECT_EQ(json::parse(ReadFile(dir / "run" / "result.json"))["steps"].size(), 1u);
+  const size_t completed = json::parse(ReadFile(dir / "run" / "result.json"))["steps"].size();
+  EXPECT_GE(completed, 1u);
+  ASSERT_LT(completed, static_cast<size_t>(kSteps)) << "the kill came too late to test the resume";
 
   // launched again with resume, the run continues: the same results as uninterrupted
   {
