@@ -26,6 +26,6 @@ mkdir -p "$out"
   echo "The 2x2 design over $seeds seed(s) per condition, $steps decision steps per run"
   echo "(per-run results, figures and reports under \`design/\`):"
   echo
-  sed -e 's#](\([^h/][^)]*\))#](design/\1)#g' "$out/design/report.md"
+  sed -e 's#](\([^h/][^)]*\))#](design/\1)#g' -e 's/^#/##/' "$out/design/report.md"
 } > "$out/report.md"
 echo "demo: wrote $out/report.md"
