@@ -14,6 +14,7 @@
 #include "macsi/action/calibration.h"
 #include "macsi/action/executor.h"
 #include "macsi/apps/commands.h"
+#include "macsi/apps/list_option.h"
 #include "macsi/body/mujoco_body.h"
 #include "macsi/common/error.h"
 #include "macsi/common/file_io.h"
@@ -27,17 +28,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> Split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, sep))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 Vec3 ParsePoint(const std::string& text, const char* option) {
-  const auto parts = Split(text, ',');
+  const auto parts = SplitList(text);
   if (parts.size() != 3) Fail(option, " expects X,Y,Z in metres (robot frame), got '", text, "'");
   Vec3 p;
   for (int i = 0; i < 3; ++i) {
@@ -129,7 +121,7 @@ void AddActCommand(CLI::App& app) {
       Fail("act: give exactly one of --at X,Y,Z or --object ID");
 
     const sim::ObjectCatalogue cat = sim::LoadDefaultCatalogue();
-    sim::SceneSpec spec = opt->scene.empty() ? sim::MakeTableScene(Split(opt->objects, ','), cat, opt->seed)
+    sim::SceneSpec spec = opt->scene.empty() ? sim::MakeTableScene(SplitList(opt->objects), cat, opt->seed)
                                              : sim::ReadSceneYaml(opt->scene);
     spec.camera.noise = opt->noise;
     auto world = sim::World::Create(spec, cat);

@@ -12,6 +12,7 @@
 
 #include "macsi/action/executor.h"
 #include "macsi/apps/commands.h"
+#include "macsi/apps/list_option.h"
 #include "macsi/body/mujoco_body.h"
 #include "macsi/common/random.h"
 #include "macsi/sim/world.h"
@@ -57,13 +58,7 @@ void AddBenchActions(CLI::App& bench) {
   cmd->callback([opt] {
     const sim::ObjectCatalogue cat = sim::LoadDefaultCatalogue();
     const std::vector<std::string>& ids = sim::ExperimentIIIBObjects();
-    std::vector<std::string> actions;
-    {
-      std::stringstream ss(opt->actions);
-      std::string a;
-      while (std::getline(ss, a, ','))
-        if (!a.empty()) actions.push_back(a);
-    }
+    const std::vector<std::string> actions = SplitList(opt->actions);
     nlohmann::json out;
     out["rendering"] = {{"width", opt->width}, {"height", opt->height}, {"period_s", opt->period}};
     out["trials"] = opt->trials;

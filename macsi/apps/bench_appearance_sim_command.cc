@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "macsi/apps/commands.h"
+#include "macsi/apps/list_option.h"
 #include "macsi/body/mujoco_body.h"
 #include "macsi/common/error.h"
 #include "macsi/common/file_io.h"
@@ -46,12 +47,7 @@ void AddBenchAppearanceSim(CLI::App& bench) {
       ids = ycb.ids();
       catalogue.Merge(ycb);
     }
-    if (!opt->objects.empty()) {
-      ids.clear();
-      std::stringstream ss(opt->objects);
-      for (std::string id; std::getline(ss, id, ',');)
-        if (!id.empty()) ids.push_back(id);
-    }
+    if (!opt->objects.empty()) ids = SplitList(opt->objects);
     for (const auto& id : ids) catalogue.Get(id);  // unknown ids fail before any rendering
     spdlog::info("rendering {} + {} views of {} objects", opt->views.train, opt->views.test, ids.size());
     const experiments::RenderedViews views = experiments::RenderObjectViews(

@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "macsi/apps/commands.h"
+#include "macsi/apps/list_option.h"
 #include "macsi/caregiver/caregiver.h"
 #include "macsi/common/error.h"
 #include "macsi/common/file_io.h"
@@ -19,15 +20,6 @@
 namespace macsi::apps {
 
 namespace {
-
-std::vector<std::string> SplitNames(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 // A grid of frames with their times, at most `cols` per row, each scaled to tile_width.
 cv::Mat ContactSheet(const std::vector<cv::Mat>& frames, const std::vector<double>& times, int cols, int tile_width) {
@@ -79,7 +71,7 @@ void AddCaregiverCommand(CLI::App& app) {
     scene.seed = opt->seed;
     scene.camera.width = opt->width;
     scene.camera.height = opt->height;
-    std::vector<std::string> ids = SplitNames(opt->objects);
+    std::vector<std::string> ids = SplitList(opt->objects);
     if (std::find(ids.begin(), ids.end(), opt->object) == ids.end()) ids.push_back(opt->object);
     for (const std::string& id : ids) {
       sim::ObjectPlacement p;

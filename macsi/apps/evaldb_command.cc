@@ -10,24 +10,12 @@
 #include <spdlog/spdlog.h>
 
 #include "macsi/apps/commands.h"
+#include "macsi/apps/list_option.h"
 #include "macsi/caregiver/evaluation_database.h"
 #include "macsi/common/error.h"
 #include "macsi/common/yaml_reader.h"
 
 namespace macsi::apps {
-
-namespace {
-
-std::vector<std::string> SplitIds(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-}  // namespace
 
 void AddEvalDbCommand(CLI::App& app) {
   struct Options {
@@ -50,7 +38,7 @@ void AddEvalDbCommand(CLI::App& app) {
   cmd->add_option("--out", opt->out, "Output folder")->required();
   cmd->callback([opt] {
     caregiver::EvaluationDatabaseConfig config;
-    config.objects = SplitIds(opt->objects);
+    config.objects = SplitList(opt->objects);
     config.images = opt->images;
     config.seed = opt->seed;
     config.camera.width = opt->width;

@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "macsi/apps/commands.h"
+#include "macsi/apps/list_option.h"
 #include "macsi/caregiver/evaluation_database.h"
 #include "macsi/common/error.h"
 #include "macsi/common/file_io.h"
@@ -23,15 +24,6 @@ namespace macsi::apps {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::vector<std::string> SplitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 // Records the evaluation database into dir unless it is there already.
 void EnsureEvaluationDatabase(const fs::path& dir, const experiments::CuriosityExperimentConfig& c) {

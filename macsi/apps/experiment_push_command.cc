@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "macsi/apps/commands.h"
+#include "macsi/apps/list_option.h"
 #include "macsi/common/error.h"
 #include "macsi/experiments/evaluation/push_validation.h"
 #include "macsi/experiments/push_experiment.h"
@@ -47,10 +48,7 @@ void AddExperimentPushCommand(CLI::App& experiment) {
     if (objects->count() > 0 || opt->config.empty()) {
       config.objects.clear();  // empty: the whole catalogue
       if (opt->objects != "all") {
-        std::stringstream ss(opt->objects);
-        std::string item;
-        while (std::getline(ss, item, ','))
-          if (!item.empty()) config.objects.push_back(item);
+        config.objects = SplitList(opt->objects);
         if (config.objects.empty()) Fail("experiment push: --objects lists no object");
       }
     }

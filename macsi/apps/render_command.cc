@@ -5,22 +5,12 @@
 #include <spdlog/spdlog.h>
 
 #include "macsi/apps/commands.h"
+#include "macsi/apps/list_option.h"
 #include "macsi/common/error.h"
 #include "macsi/common/file_io.h"
 #include "macsi/sim/world.h"
 
 namespace macsi::apps {
-
-namespace {
-std::vector<std::string> SplitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-}  // namespace
 
 void AddRenderCommand(CLI::App& app) {
   struct Options {
