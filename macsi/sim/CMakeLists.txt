@@ -16,6 +16,12 @@ target_compile_definitions(macsi_sim PRIVATE
   MACSI_DEFAULT_ASSET_DIR="${CMAKE_CURRENT_SOURCE_DIR}/assets"
   MACSI_DEFAULT_SHARED_DATA="${MACSI_SHARED_DATA}")
 
+macsi_cc_benchmark(
+  NAME sim_benchmark
+  SRCS sim_benchmark.cc
+  DEPS macsi::sim
+)
+
 macsi_cc_library(
   NAME sim_world_query
   HDRS world_query.h

@@ -320,11 +320,17 @@ RgbdFrame World::Render(const std::string& camera, bool noise) {
   f.camera = w.Camera(camera);
   f.time_s = time();
   f.index = static_cast<int64_t>(w.frame_counter);
-  // rows come bottom-up from GL
-  cv::Mat rgb_up(s.height, s.width, CV_8UC3, w.rgb_buffer.data());
-  cv::Mat flipped;
-  cv::flip(rgb_up, flipped, 0);
-  cv::cvtColor(flipped, f.bgr, cv::COLOR_RGB2BGR);
+  // rows come bottom-up from GL, in RGB order: flip and swap to BGR in one pass
+  f.bgr.create(s.height, s.width, CV_8UC3);
+  for (int r = 0; r < s.height; ++r) {
+    const uint8_t* src = w.rgb_buffer.data() + static_cast<size_t>(s.height - 1 - r) * 3 * s.width;
+    uint8_t* dst = f.bgr.ptr<uint8_t>(r);
+    for (int c = 0; c < 3 * s.width; c += 3) {
+      dst[c] = src[c + 2];
+      dst[c + 1] = src[c + 1];
+      dst[c + 2] = src[c];
+    }
+  }
   // depth buffer -> metric depth along the optical axis
   const double extent = w.m->stat.extent;
   const float znear = static_cast<float>(w.m->vis.map.znear * extent);

@@ -1,6 +1,7 @@
 #include "macsi/sim/internal/offscreen_renderer.h"
 
 #include <GL/osmesa.h>
+#include <GL/gl.h>
 
 #include "macsi/common/error.h"
 
@@ -28,6 +29,14 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* m, int max_width, int max_he
   scene_.flags[mjRND_SKYBOX] = 0;
   scene_.flags[mjRND_FOG] = 0;
   camera_.type = mjCAMERA_FIXED;
+  // Textures are minified from the nearest mipmap level with bilinear filtering instead of
+  // MuJoCo's trilinear default: on llvmpipe texturing the table is a large share of a frame, and
+  // the camera sees the table at nearly one scale.
+  for (int i = 0; i < context_.ntexture; ++i) {
+    const GLenum target = context_.textureType[i] == mjTEXTURE_2D ? GL_TEXTURE_2D : GL_TEXTURE_CUBE_MAP;
+    glBindTexture(target, context_.texture[i]);
+    glTexParameteri(target, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
+  }
 }
 
 OffscreenRenderer::~OffscreenRenderer() {
