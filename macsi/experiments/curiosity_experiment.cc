@@ -28,6 +28,12 @@ using nlohmann::json;
 
 // ---- configuration ----
 
+appearance::AppearanceConfig CuriosityExperimentConfig::DefaultAppearance() {
+  appearance::AppearanceConfig c;
+  c.recognition.new_view_likelihood = 0.07;
+  return c;
+}
+
 std::vector<curiosity::StrategySpec> CuriosityExperimentConfig::DefaultStrategies() {
   std::vector<curiosity::StrategySpec> s = curiosity::DefaultStrategies();
   for (curiosity::StrategySpec& spec : s) {
@@ -112,7 +118,14 @@ CuriosityExperimentConfig ReadCuriosityExperimentConfig(const YAML::Node& node, 
   }
   if (r.Has("appearance")) {
     YamlReader sub = r.Child("appearance");
+    // an appearance map overrides the experiment's appearance defaults, its new-view likelihood
+    // included, not the module's
+    const YAML::Node& n = sub.node();
+    const bool sets_new_view = n.IsMap() && n["recognition"] && n["recognition"].IsMap() &&
+                               n["recognition"]["new_view_likelihood"];
     c.appearance = appearance::ReadAppearanceConfig(sub);
+    if (!sets_new_view)
+      c.appearance.recognition.new_view_likelihood = CuriosityExperimentConfig::DefaultAppearance().recognition.new_view_likelihood;
   }
   r.Finish();
   return c;

@@ -50,7 +50,13 @@ struct CuriosityExperimentConfig {
   /// brought back by the caregiver before the robot acts on it.
   double reach_x_min = 0.22, reach_x_max = 0.48, reach_y_min = -0.24, reach_y_max = 0.24;
   curiosity::CuriosityConfig curiosity;  ///< selection follows `strategy`
-  appearance::AppearanceConfig appearance;
+  /// The appearance module's defaults but for recognition.new_view_likelihood, 0.07 instead of
+  /// 0.25 (chosen on seeds >= 1000): another image of a toy on a side the robot has seen matches
+  /// that view at about 0.08-0.15, so that at 0.25 nearly every image started a view of its own
+  /// and the competence n1 p1 + c1 of every object kept growing with its number of views; at
+  /// 0.07 the views of a learnt side absorb its images, the competence of a learnt object levels
+  /// off, and the objects whose appearance keeps changing (the cubes) keep progressing.
+  appearance::AppearanceConfig appearance = DefaultAppearance();
   StillSceneConfig still;
   caregiver::CaregiverConfig caregiver;  ///< the profile follows `teacher`
   action::ExecutorConfig action;
@@ -59,6 +65,7 @@ struct CuriosityExperimentConfig {
   /// The strategies' parameter spaces used when the config gives none: push side and stroke,
   /// throw drop height, which change to ask of the caregiver.
   static std::vector<curiosity::StrategySpec> DefaultStrategies();
+  static appearance::AppearanceConfig DefaultAppearance();
   void Validate() const;
 };
 

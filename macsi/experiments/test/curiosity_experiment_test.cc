@@ -62,6 +62,21 @@ class CuriosityExperimentTest : public ::testing::Test {
 
 fs::path* CuriosityExperimentTest::root_ = nullptr;
 
+// The experiment's own new-view likelihood survives an appearance map that does not set it, and
+// a map that sets it wins.
+TEST(CuriosityExperimentConfigTest, AppearanceMapStartsFromTheExperimentsDefaults) {
+  const double own = CuriosityExperimentConfig::DefaultAppearance().recognition.new_view_likelihood;
+  EXPECT_EQ(CuriosityExperimentConfig{}.appearance.recognition.new_view_likelihood, own);
+  EXPECT_NE(own, appearance::AppearanceConfig{}.recognition.new_view_likelihood);
+  const CuriosityExperimentConfig a =
+      ReadCuriosityExperimentConfigText("appearance:\n  crop:\n    size_px: 96\n", "test a");
+  EXPECT_EQ(a.appearance.crop.size_px, 96);
+  EXPECT_EQ(a.appearance.recognition.new_view_likelihood, own);
+  const CuriosityExperimentConfig b =
+      ReadCuriosityExperimentConfigText("appearance:\n  recognition:\n    new_view_likelihood: 0.3\n", "test b");
+  EXPECT_EQ(b.appearance.recognition.new_view_likelihood, 0.3);
+}
+
 TEST_F(CuriosityExperimentTest, SameSeedSameResultsAndCompetencesVary) {
   const json a = Run(Config(4), "a");
   const json b = Run(Config(4), "b");
