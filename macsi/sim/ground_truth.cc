@@ -55,6 +55,42 @@ cv::Mat Segmentation(const World& world, const std::string& camera) {
   return MujocoAccess::RenderObjectSegmentation(world, camera);
 }
 
+cv::Mat OwnerSegmentation(const World& world, const std::string& camera) {
+  const mjModel* m = MujocoAccess::model(world);
+  // the owner of every body: its object, else the first named ancestor that tells a robot arm,
+  // the robot's body or the caregiver
+  std::vector<int> owner(m->nbody, kPixelOther);
+  for (int b = 0; b < m->nbody; ++b) {
+    const int object = MujocoAccess::ObjectOfBody(world, b);
+    if (object >= 0) {
+      owner[b] = object;
+      continue;
+    }
+    for (int a = b; a > 0; a = m->body_parentid[a]) {
+      const char* name = mj_id2name(m, mjOBJ_BODY, a);
+      const std::string n = name ? name : "";
+      if (n == "l_upper_arm" || n == "r_upper_arm") {
+        owner[b] = n[0] == 'l' ? kPixelRobotLeftArm : kPixelRobotRightArm;
+        break;
+      }
+      if (n == "caregiver_hand") {
+        owner[b] = kPixelCaregiver;
+        break;
+      }
+      if (n == "robot_base") {
+        owner[b] = kPixelRobotBody;
+        break;
+      }
+    }
+  }
+  cv::Mat seg = MujocoAccess::RenderGeomSegmentation(world, camera);
+  for (int r = 0; r < seg.rows; ++r) {
+    int* p = seg.ptr<int>(r);
+    for (int c = 0; c < seg.cols; ++c) p[c] = p[c] < 0 ? kPixelOther : owner[m->geom_bodyid[p[c]]];
+  }
+  return seg;
+}
+
 std::optional<Vec3> VisibleSurfaceCentroid(const RgbdFrame& frame, const cv::Mat& seg, int index) {
   MACSI_CHECK(seg.type() == CV_32S && seg.size() == frame.depth.size());
   const CameraIntrinsics& k = frame.camera.intrinsics;

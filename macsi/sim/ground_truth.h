@@ -1,5 +1,6 @@
 #pragma once
-/// Simulator ground truth: true object poses and per-pixel object segmentation.
+/// Simulator ground truth: true object poses and per-pixel object (and robot, caregiver)
+/// segmentation.
 ///
 /// The only door to them. Evaluation code (macsi/experiments/evaluation) and tests may open it;
 /// perception, curiosity, action and the experiment loop may not (a configure-time check in the
@@ -31,6 +32,16 @@ ObjectState ObjectStateOf(const World& world, const std::string& id);
 
 /// Per-pixel object index (scene order; -1 for anything else) as the camera sees the scene now.
 cv::Mat Segmentation(const World& world, const std::string& camera);
+/// Who owns each pixel, for scoring perception on people and the robot as well as objects:
+/// Segmentation's object index (>= 0), or one of these codes.
+inline constexpr int kPixelOther = -1;          ///< table, shelf, walls, background
+inline constexpr int kPixelRobotLeftArm = -2;   ///< the robot's left arm: upper arm, forearm, hand, fingers
+inline constexpr int kPixelRobotRightArm = -3;  ///< the same on the right
+inline constexpr int kPixelRobotBody = -4;      ///< the rest of the robot (torso, head)
+inline constexpr int kPixelCaregiver = -5;      ///< the caregiver's hand and forearm
+/// Per-pixel owner (CV_32S, codes above) as the camera sees the scene now.
+cv::Mat OwnerSegmentation(const World& world, const std::string& camera);
+
 /// Index of an object id in scene order; throws if absent.
 int ObjectIndex(const World& world, const std::string& id);
 

@@ -465,7 +465,7 @@ void MujocoAccess::RemovePreStepHook(World& w, int id) {
   hooks.erase(std::remove_if(hooks.begin(), hooks.end(), [id](const auto& h) { return h.first == id; }), hooks.end());
 }
 
-cv::Mat MujocoAccess::RenderObjectSegmentation(const World& world, const std::string& camera) {
+cv::Mat MujocoAccess::RenderGeomSegmentation(const World& world, const std::string& camera) {
   World::Impl& w = *world.impl_;
   const int id = w.CameraId(camera);
   const CameraSettings& s = w.Settings(camera);
@@ -478,9 +478,18 @@ cv::Mat MujocoAccess::RenderObjectSegmentation(const World& world, const std::st
     int* dst = seg.ptr<int>(row);
     for (int c = 0; c < s.width; ++c) {
       const int code = src[3 * c] | (src[3 * c + 1] << 8) | (src[3 * c + 2] << 16);
-      const int geom = code == 0 ? -1 : r.GeomOfSegment(code - 1);
-      dst[c] = geom < 0 ? -1 : ObjectOfBody(world, w.m->geom_bodyid[geom]);
+      dst[c] = code == 0 ? -1 : r.GeomOfSegment(code - 1);
     }
+  }
+  return seg;
+}
+
+cv::Mat MujocoAccess::RenderObjectSegmentation(const World& world, const std::string& camera) {
+  cv::Mat seg = RenderGeomSegmentation(world, camera);
+  const mjModel* m = world.impl_->m;
+  for (int row = 0; row < seg.rows; ++row) {
+    int* p = seg.ptr<int>(row);
+    for (int c = 0; c < seg.cols; ++c) p[c] = p[c] < 0 ? -1 : ObjectOfBody(world, m->geom_bodyid[p[c]]);
   }
   return seg;
 }

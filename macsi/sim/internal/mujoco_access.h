@@ -45,6 +45,9 @@ struct MujocoAccess {
   static void RemovePreStepHook(World& w, int id);
   /// Renders the segmentation of a camera: per pixel (CV_32S) the object index, -1 elsewhere.
   static cv::Mat RenderObjectSegmentation(const World& w, const std::string& camera);
+  /// Renders the segmentation of a camera: per pixel (CV_32S) the model geom id, -1 where
+  /// nothing is drawn.
+  static cv::Mat RenderGeomSegmentation(const World& w, const std::string& camera);
 };
 
 }  // namespace internal
