@@ -8,14 +8,15 @@
 
 namespace macsi::perception {
 
-double EntityEvidence::Correlation(Arm hand) const {
+double EntityEvidence::Correlation(Arm hand, bool all) const {
   const int h = static_cast<int>(hand);
-  const double denom = std::sqrt(sum_ee[h] * sum_hh[h]);
-  return denom > 1e-9 ? sum_eh[h] / denom : 0;
+  const double denom = all ? std::sqrt(all_ee[h] * all_hh[h]) : std::sqrt(sum_ee[h] * sum_hh[h]);
+  return denom > 1e-9 ? (all ? all_eh[h] : sum_eh[h]) / denom : 0;
 }
 
-std::optional<double> EntityEvidence::MutualInformation(Arm hand) const {
+std::optional<double> EntityEvidence::MutualInformation(Arm hand, bool all) const {
   const int h = static_cast<int>(hand);
+  const auto& joint = all ? all_joint : this->joint;
   double total = 0;
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b) total += joint[h][a][b];
@@ -41,6 +42,30 @@ std::optional<double> EntityEvidence::MutualInformation(Arm hand) const {
   return std::clamp(mi / hmin, 0.0, 1.0);
 }
 
+namespace {
+
+// Whether an entity's mask comes within radius_m of a projected hand, at about its depth.
+bool AtHand(const SceneEntity& e, const ProjectedHand& hand, const CameraModel& camera, double radius_m,
+            double depth_m) {
+  if (!hand.in_image || e.mask.empty() || !e.centroid_camera) return false;
+  if (std::abs(e.centroid_camera->z() - hand.depth_m) > depth_m) return false;
+  const double r = camera.intrinsics.fx * radius_m / std::max(hand.depth_m, 0.05);
+  const int u0 = static_cast<int>(std::floor(hand.pixel.x() - r)), u1 = static_cast<int>(std::ceil(hand.pixel.x() + r));
+  const int v0 = static_cast<int>(std::floor(hand.pixel.y() - r)), v1 = static_cast<int>(std::ceil(hand.pixel.y() + r));
+  const cv::Rect window = cv::Rect(cv::Point(u0, v0), cv::Point(u1 + 1, v1 + 1)) & e.box;
+  for (int v = window.y; v < window.br().y; ++v) {
+    const uint8_t* m = e.mask.ptr<uint8_t>(v - e.box.y);
+    for (int u = window.x; u < window.br().x; ++u) {
+      if (!m[u - e.box.x]) continue;
+      const double du = u - hand.pixel.x(), dv = v - hand.pixel.y();
+      if (du * du + dv * dv <= r * r) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 Categorizer::Categorizer(const CategorizerConfig& config) : config_(config) {}
 
 const EntityEvidence* Categorizer::Evidence(int id) const {
@@ -49,7 +74,6 @@ const EntityEvidence* Categorizer::Evidence(int id) const {
 }
 
 void Categorizer::Decide(EntityEvidence* ev) const {
-  // the hand whose motion this entity follows best
   // the hand whose motion the entity follows best; the mutual information of the moving states
   // must agree when it is defined
   double corr = 0;
@@ -62,7 +86,31 @@ void Categorizer::Decide(EntityEvidence* ev) const {
     }
   }
   const bool follows = corr >= config_.robot_correlation && (!mi || *mi >= config_.robot_mutual_information);
-  if (ev->self_motion_s >= config_.min_self_motion_s) {
+  // the same over every frame, for an entity that moved only connected: a piece of the robot's
+  // arm, unless it stood still while that hand moved (an object the hand came to take)
+  double corr_all = 0;
+  std::optional<double> mi_all;
+  int best_all = 0;
+  for (Arm arm : {Arm::kLeft, Arm::kRight}) {
+    const double c = ev->Correlation(arm, true);
+    if (c > corr_all) {
+      corr_all = c;
+      mi_all = ev->MutualInformation(arm, true);
+      best_all = static_cast<int>(arm);
+    }
+  }
+  const bool arm_piece = ev->moved_connected_s >= config_.min_self_motion_s && corr_all >= config_.robot_correlation &&
+                         mi_all && *mi_all >= config_.robot_mutual_information &&
+                         ev->still_while_hand_moves_s[best_all] <=
+                             config_.max_still_while_hand_moves * ev->hand_moves_s[best_all];
+  const bool at_hand = ev->at_hand_s >= config_.min_at_hand_s && ev->at_hand_s >= config_.at_hand_share * ev->alone_s;
+  if (at_hand) {
+    ev->category = EntityCategory::kRobotPart;
+    ev->confidence = std::clamp(ev->at_hand_s / (ev->alone_s + 1e-9), 0.0, 1.0);
+  } else if (ev->self_motion_s < config_.min_self_motion_s && arm_piece) {
+    ev->category = EntityCategory::kRobotPart;
+    ev->confidence = std::min(1.0, 0.5 * (corr_all + *mi_all));
+  } else if (ev->self_motion_s >= config_.min_self_motion_s) {
     if (follows) {
       ev->category = EntityCategory::kRobotPart;
       ev->confidence = std::min(1.0, mi ? 0.5 * (corr + *mi) : corr);
@@ -104,6 +152,31 @@ void Categorizer::Update(SceneEntities* scene, const Proprioception* propriocept
     if (e.visible && !scene->camera_moving) {
       const Vec2 ve = e.moving ? e.image_velocity_px_s : Vec2::Zero();
       const bool moves = e.moving && ve.squaredNorm() > v2;
+      for (int h = 0; h < 2; ++h) {
+        ev.all_eh[h] *= decay;
+        ev.all_ee[h] *= decay;
+        ev.all_hh[h] *= decay;
+        for (auto& row : ev.all_joint[h])
+          for (double& x : row) x *= decay;
+        if (!hands[h]) continue;
+        const Vec2 vh = hands[h]->velocity_px_s;
+        const bool hand_moves = vh.squaredNorm() > v2;
+        ev.all_eh[h] += ve.dot(vh) * dt;
+        ev.all_ee[h] += (ve.squaredNorm() + 0.1 * v2) * dt;
+        ev.all_hh[h] += (vh.squaredNorm() + 0.1 * v2) * dt;
+        ev.all_joint[h][moves][hand_moves] += dt;
+        if (hand_moves && hands[h]->in_image) {
+          ev.hand_moves_s[h] += dt;
+          if (!connected && !moves) ev.still_while_hand_moves_s[h] += dt;
+        }
+      }
+      if (!connected) {
+        ev.alone_s += dt;
+        bool near = false;
+        for (int h = 0; h < 2; ++h)
+          near = near || (hands[h] && AtHand(e, *hands[h], camera, config_.hand_radius_m, config_.hand_depth_m));
+        if (near) ev.at_hand_s += dt;
+      }
       if (connected) {
         if (moves) ev.moved_connected_s += dt;
       } else {

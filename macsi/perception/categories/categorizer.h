@@ -10,7 +10,19 @@
 ///   and the mutual information between "the entity moves" and "the hand moves".
 /// An entity that moved on its own and whose motion follows a hand is a robot part; one that moved
 /// on its own without following the robot is a human part; one that stood still when alone and
-/// moved only while connected to a robot or human part is an object. "Connected" here means moving
+/// moved only while connected to a robot or human part is an object. A piece of the robot's arm
+/// (the static segmenter cuts a resting arm into forearm, hand and fingers, which then move as
+/// one group, each connected to the others) moves only connected too, but it follows the hand
+/// whenever the hand moves: an entity that moved connected, follows a hand (correlation and
+/// mutual information over all its frames, alone or connected) and was seen still, alone, during
+/// only a small share of the time that hand moved in view (the first frames of a motion, before
+/// its features register it) is a robot part. An object stood still while the hand approached it
+/// (an object carried for much longer than the approach took would end up a robot part).
+/// The robot also knows where its hands are: an entity seen, when alone, at the image position
+/// and depth of a hand (proprioception projected through the camera model) in most of its frames
+/// is a robot part even when it has not moved since it was found (an arm come back to rest and
+/// segmented anew). An object the hand comes to take is at the hand for the few frames of the
+/// grasp only. "Connected" here means moving
 /// in one group with a partner that moves too. Connections (r+o, h+o) come
 /// from the tracker: entities moving together and touching.
 
@@ -32,6 +44,12 @@ struct CategorizerConfig {
   double robot_mutual_information = 0.25;  ///< normalised MI of the moving states above which: robot
   double post_contact_grace_s = 1.5; ///< motion this soon after a connection is not self-motion (an
                                      ///< object rolling on after a push)
+  double hand_radius_m = 0.07;       ///< an entity pixel this close to a projected hand is at it
+  double hand_depth_m = 0.15;        ///< ... if its surface is this close to the hand's depth
+  double min_at_hand_s = 0.3;        ///< at a hand this long and for this share of its alone
+  double at_hand_share = 0.8;        ///< frames: a robot part
+  double max_still_while_hand_moves = 0.25;  ///< a connected mover that stood still alone this share
+                                            ///< of the time a hand moved in view does not follow it
 
   template <typename A>
   void Serialize(A* a) {
@@ -42,6 +60,11 @@ struct CategorizerConfig {
     a->Visit("robot_correlation", &robot_correlation);
     a->Visit("robot_mutual_information", &robot_mutual_information);
     a->Visit("post_contact_grace_s", &post_contact_grace_s);
+    a->Visit("hand_radius_m", &hand_radius_m);
+    a->Visit("hand_depth_m", &hand_depth_m);
+    a->Visit("min_at_hand_s", &min_at_hand_s);
+    a->Visit("at_hand_share", &at_hand_share);
+    a->Visit("max_still_while_hand_moves", &max_still_while_hand_moves);
   }
 };
 
@@ -54,15 +77,24 @@ struct EntityEvidence {
   /// Per hand (indexed by Arm), exponentially decayed sums over the alone frames.
   double sum_eh[2] = {0, 0}, sum_ee[2] = {0, 0}, sum_hh[2] = {0, 0};
   double joint[2][2][2] = {};   ///< [hand][entity moves][hand moves] decayed durations
+  /// The same over every visible frame, alone or connected (for pieces of the robot's arm).
+  double all_eh[2] = {0, 0}, all_ee[2] = {0, 0}, all_hh[2] = {0, 0};
+  double all_joint[2][2][2] = {};
+  /// Per hand, how long that hand moved in view while the entity was visible, and how long of
+  /// it the entity stood still alone, s.
+  double hand_moves_s[2] = {0, 0}, still_while_hand_moves_s[2] = {0, 0};
+  /// Visible alone, and of that time at the image position and depth of a hand, s.
+  double alone_s = 0, at_hand_s = 0;
   EntityCategory category = EntityCategory::kUnknown;
   double confidence = 0;
 
-  /// Correlation in [-1, 1] between the entity's and the hand's image velocities.
-  double Correlation(Arm hand) const;
+  /// Correlation in [-1, 1] between the entity's and the hand's image velocities (alone frames;
+  /// all = every visible frame).
+  double Correlation(Arm hand, bool all = false) const;
   /// Mutual information of the moving states, normalised by the smaller entropy, in [0, 1];
   /// nullopt while one of the two has (almost) always been in the same state, which makes the
   /// information undefined (e.g. a hand that moved all the time the entity was in view).
-  std::optional<double> MutualInformation(Arm hand) const;
+  std::optional<double> MutualInformation(Arm hand, bool all = false) const;
 };
 
 class Categorizer {
