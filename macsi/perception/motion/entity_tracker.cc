@@ -69,6 +69,7 @@ void EntityTracker::SetMask(Entity* e, const cv::Mat& full_mask, const TrackingC
   e->box = r;
   e->mask = full_mask(r).clone();
   e->area_px = cv::countNonZero(e->mask);
+  e->depth = ctx.depth.empty() ? cv::Mat() : ctx.depth(r).clone();
   const cv::Moments m = cv::moments(e->mask, true);
   if (m.m00 > 0) e->centroid_px = Vec2(r.x + m.m10 / m.m00, r.y + m.m01 / m.m00);
   float median = 0;
@@ -319,6 +320,25 @@ void EntityTracker::UpdateFromMotion(const TrackingContext& ctx, std::vector<Fea
     region &= ~low;
   }
   if (!ctx.depth_edges.empty()) region &= ~ctx.depth_edges;
+  // the still entities keep the pixels where their surface has not moved
+  if (!ctx.depth.empty()) {
+    const float tol = static_cast<float>(config_.still_depth_tolerance_m);
+    for (const auto& [id, e] : entities_) {
+      if (moving_ids.count(id) || e.moving || !e.visible || !e.seen_static || e.mask.empty() || e.depth.empty())
+        continue;
+      const cv::Rect r = e.box & cv::Rect(0, 0, size.width, size.height);
+      for (int v = r.y; v < r.br().y; ++v) {
+        const uint8_t* m = e.mask.ptr<uint8_t>(v - e.box.y);
+        const float* z0 = e.depth.ptr<float>(v - e.box.y);
+        const float* z = ctx.depth.ptr<float>(v);
+        uint8_t* out = region.ptr<uint8_t>(v);
+        for (int u = r.x; u < r.br().x; ++u) {
+          const int i = u - e.box.x;
+          if (m[i] && z0[i] > 0 && z[u] > 0 && std::abs(z[u] - z0[i]) < tol) out[u] = 0;
+        }
+      }
+    }
+  }
 
   const int ds = 2;
   const cv::Size small(size.width / ds, size.height / ds);

@@ -52,6 +52,10 @@ struct EntityTrackerConfig {
   double occluded_visible_share = 0.25;  ///< below this visible share a still entity is occluded
   double min_moving_height_m = 0.01;     ///< with depth, moving pixels lower than this above the
                                          ///< table are the table (flow bleeding), not the mover
+  /// A pixel of a still entity whose depth has changed less than this since the entity was seen
+  /// there is still that entity: a mover next to it does not claim it (flow and frame difference
+  /// bleed over the edge of a hand reaching for an object), metres.
+  double still_depth_tolerance_m = 0.015;
   /// An entity only ever seen moving that travelled less than this (pixels, summed over its
   /// moving frames) and then stays still this long is motion noise (fluttering, flicker): dropped.
   double min_travel_px = 15;
@@ -77,6 +81,7 @@ struct EntityTrackerConfig {
     a->Visit("mask_max_distance_px", &mask_max_distance_px);
     a->Visit("occluded_visible_share", &occluded_visible_share);
     a->Visit("min_moving_height_m", &min_moving_height_m);
+    a->Visit("still_depth_tolerance_m", &still_depth_tolerance_m);
     a->Visit("min_travel_px", &min_travel_px);
     a->Visit("noise_still_frames", &noise_still_frames);
   }
@@ -130,6 +135,7 @@ class EntityTracker {
     Vec2 velocity_px = Vec2::Zero();   // pixels per frame
     std::optional<Vec3> centroid_camera;
     float surface_depth_m = 0;     // median depth of the last observed mask, 0 unknown
+    cv::Mat depth;                 // CV_32F of box.size(): the depth when the mask was observed
     int64_t first_frame = 0;
     int unseen = 0;
     int frames_still = 0;
