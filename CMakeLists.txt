@@ -50,5 +50,5 @@ endforeach()
 macsi_forbid_links(
   TARGETS macsi_perception_motion macsi_perception_appearance macsi_perception_categories
           macsi_perception macsi_curiosity macsi_memory macsi_body macsi_action
-          macsi_experiments_loop macsi_experiments_distributed macsi_middleware_nodes
+          macsi_experiments_loop macsi_experiments_fig4 macsi_experiments_distributed macsi_middleware_nodes
   FORBIDDEN macsi_sim_ground_truth macsi_sim_world_query)

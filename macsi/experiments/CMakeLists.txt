@@ -66,6 +66,23 @@ if(MACSI_BUILD_TESTS)
   set_tests_properties(cli.experiment_push_workers PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "\"pushes\": 2")
 endif()
 
+# The paper's Fig. 4 as a scripted scenario (robot shows its hand, caregiver puts an object down,
+# robot takes it where perception sees it): `macsi perceive --scenario fig4` and its check
+# against ground truth share it.
+macsi_cc_library(
+  NAME experiments_fig4
+  HDRS fig4_scenario.h
+  SRCS fig4_scenario.cc
+  DEPS macsi::sim macsi::body_mujoco macsi::action macsi::caregiver macsi::perception_categories
+)
+
+macsi_cc_test(
+  NAME fig4_scenario_test
+  SRCS test/fig4_scenario_test.cc
+  DEPS macsi::experiments_fig4 macsi::sim_ground_truth
+  TIMEOUT 300
+)
+
 # The same loop distributed: its modules as processes over the middleware (Fast DDS), and the
 # conductor's clients of them. Only built with the middleware.
 if(TARGET macsi_middleware_nodes)
