@@ -5,7 +5,7 @@ target_link_libraries(macsi PRIVATE macsi::common CLI11::CLI11)
 # The CLI is the outermost composition root: it links every module that exists.
 foreach(dep sim sim_ground_truth sim_world_query body action caregiver perception_motion
             perception_appearance perception_categories perception curiosity memory
-            experiments_loop experiments_evaluation experiments experiments_distributed)
+            experiments_loop experiments_fig4 experiments_evaluation experiments experiments_distributed)
   if(TARGET macsi_${dep})
     target_link_libraries(macsi PRIVATE macsi::${dep})
   endif()
@@ -31,6 +31,18 @@ if(MACSI_BUILD_TESTS)
   add_test(NAME cli.render_scene COMMAND $<TARGET_FILE:macsi> render --scene ${td}/good_scene.yaml --out ${cli_out}/f)
   add_test(NAME cli.perceive_missing_bag COMMAND ${expect} "bag: .*no_such_bag is neither a bag folder"
            $<TARGET_FILE:macsi> perceive --source bag:${td}/no_such_bag --out ${cli_out}/g)
+  # perceive in the simulated world: a still scene (proprioception with every frame), the
+  # scripted Fig. 4, and a scene file that does not exist
+  add_test(NAME cli.perceive_sim_still COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/perceive_outputs.sh
+           ${cli_out}/perceive_still 20 $<TARGET_FILE:macsi> perceive --source sim:${td}/perceive_scene.yaml --frames 20)
+  add_test(NAME cli.perceive_sim_fig4 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/perceive_outputs.sh
+           ${cli_out}/perceive_fig4 0 $<TARGET_FILE:macsi> perceive --source sim:${td}/perceive_scene.yaml
+           --scenario fig4 --side upright)
+  set_tests_properties(cli.perceive_sim_fig4 PROPERTIES TIMEOUT 300)
+  add_test(NAME cli.perceive_missing_scene COMMAND ${expect} "cannot read .*no_such_scene.yaml: no such file"
+           $<TARGET_FILE:macsi> perceive --source sim:${td}/no_such_scene.yaml --out ${cli_out}/h)
+  add_test(NAME cli.perceive_scenario_needs_sim COMMAND ${expect} "--scenario fig4 needs --source sim:SCENE"
+           $<TARGET_FILE:macsi> perceive --source bag:${td}/no_such_bag --scenario fig4 --out ${cli_out}/i)
   add_test(NAME cli.help COMMAND $<TARGET_FILE:macsi> --help)
   set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "render")
 endif()
