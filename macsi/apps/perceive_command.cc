@@ -279,9 +279,9 @@ void AddPerceiveCommand(CLI::App& app) {
   cmd->add_option("--camera", o->camera_json, "camera.json (fx, fy, cx, cy[, T_robot_camera])");
   cmd->add_option("--config", o->config_yaml, "Perception config (YAML; unknown keys are errors)");
   cmd->add_option("--out", o->out_dir, "Output folder")->required();
-  cmd->add_option("--first", o->first, "First frame index")->capture_default_str();
-  cmd->add_option("--last", o->last, "Last frame index (-1 = all)")->capture_default_str();
-  cmd->add_option("--fps", o->fps, "Frame rate for time stamps (0 = the video's, else 30)")->capture_default_str();
+  cmd->add_option("--first", o->first, "images, video: first frame index")->capture_default_str();
+  cmd->add_option("--last", o->last, "images, video: last frame index (-1 = all)")->capture_default_str();
+  cmd->add_option("--fps", o->fps, "images, video: frame rate for time stamps (0 = the video's, else 30)")->capture_default_str();
   cmd->add_flag("!--no-annotated", o->annotated, "Do not write annotated frames");
   cmd->add_option("--scenario", o->scenario,
                   "sim: still (the scene as it is, --frames frames) or fig4 (the paper's Fig. 4: the robot "
