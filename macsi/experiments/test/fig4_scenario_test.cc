@@ -67,7 +67,7 @@ struct Fig4Result {
   int64_t frames = 0;
   double put_down_s = -1, touched_s = -1, lifted_s = -1;
   double wall_s = 0;
-  Vec3 true_at_take = Vec3::Zero();  // the object's root position when the take begins
+  Vec3 true_at_take = Vec3::Zero();  // the object's root body (a can: its base) when the take begins
 };
 
 // One-to-one matching of true things to visible entities: pairs by decreasing shared pixels,
@@ -244,7 +244,7 @@ TEST(Fig4ScenarioTest, CaregiverPutsObjectDownRobotGraspsItCategoriesMasksAndIdA
   std::printf("fig4 on MuJoCo: %dx%d, 30 Hz, depth noise on, %lld frames, %.1f s simulated, %.1f s wall\n",
               kWidth, kHeight, static_cast<long long>(r.frames), r.frames / 30.0, r.wall_s);
   const nlohmann::json outcome = ToJson(r.outcome);
-  std::printf("  outcome: success %d %s; %s; target entity %s at %s, true object centre (%.3f, %.3f, %.3f)\n",
+  std::printf("  outcome: success %d %s; %s; target entity %s at %s, true object base (%.3f, %.3f, %.3f)\n",
               r.outcome.success, r.outcome.message.c_str(), r.outcome.present.Describe().c_str(),
               outcome["target_entity"].dump().c_str(), outcome["target"].dump().c_str(), r.true_at_take.x(),
               r.true_at_take.y(), r.true_at_take.z());
