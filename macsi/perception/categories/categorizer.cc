@@ -111,7 +111,11 @@ void Categorizer::Decide(EntityEvidence* ev) const {
     ev->category = EntityCategory::kRobotPart;
     ev->confidence = std::min(1.0, 0.5 * (corr_all + *mi_all));
   } else if (ev->self_motion_s >= config_.min_self_motion_s) {
-    if (follows) {
+    // moved only while the robot moved, and roughly with one of its hands
+    const bool with_robot_only = ev->self_motion_joints_known_s >= 0.8 * ev->self_motion_s &&
+                                 ev->self_motion_robot_still_s <= config_.max_motion_robot_still * ev->self_motion_joints_known_s &&
+                                 corr >= config_.joint_robot_correlation;
+    if (follows || with_robot_only) {
       ev->category = EntityCategory::kRobotPart;
       ev->confidence = std::min(1.0, mi ? 0.5 * (corr + *mi) : corr);
     } else {
@@ -136,6 +140,12 @@ void Categorizer::Update(SceneEntities* scene, const Proprioception* propriocept
   std::array<std::optional<ProjectedHand>, 2> hands;
   if (proprioception) hands = ProjectHands(*proprioception, camera);
   const double v2 = config_.moving_speed_px_s * config_.moving_speed_px_s;
+  // whether every joint of the robot is still (unknown without joint velocities)
+  std::optional<bool> robot_still;
+  if (proprioception && !proprioception->qd.empty()) {
+    robot_still = true;
+    for (double qd : proprioception->qd) *robot_still = *robot_still && std::abs(qd) < config_.robot_still_joint_speed;
+  }
 
   std::set<int> present, moving;
   for (const SceneEntity& e : scene->entities)
@@ -181,7 +191,13 @@ void Categorizer::Update(SceneEntities* scene, const Proprioception* propriocept
         if (moves) ev.moved_connected_s += dt;
       } else {
         const bool grace = now - ev.last_connected_s < config_.post_contact_grace_s;
-        if (moves && !grace) ev.self_motion_s += dt;
+        if (moves && !grace) {
+          ev.self_motion_s += dt;
+          if (robot_still) {
+            ev.self_motion_joints_known_s += dt;
+            ev.self_motion_robot_still_s += *robot_still ? dt : 0;
+          }
+        }
         if (!moves) ev.still_alone_s += dt;
         // evidence about the robot: only from frames where the entity is alone
         for (int h = 0; h < 2; ++h) {

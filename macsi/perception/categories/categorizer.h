@@ -50,6 +50,14 @@ struct CategorizerConfig {
   double at_hand_share = 0.8;        ///< frames: a robot part
   double max_still_while_hand_moves = 0.25;  ///< a connected mover that stood still alone this share
                                             ///< of the time a hand moved in view does not follow it
+  /// A self-moving entity that moved while the robot's joints were all still for at most this
+  /// share of its self-motion, and whose motion correlates with a hand at least at
+  /// joint_robot_correlation, is a robot part (a piece of the arm segmented away from the hand
+  /// follows the hand's image motion only loosely, but it never moves on its own). Needs joint
+  /// velocities in the proprioception.
+  double max_motion_robot_still = 0.15;
+  double joint_robot_correlation = 0.3;
+  double robot_still_joint_speed = 0.05;  ///< rad/s: every joint slower than this, the robot is still
 
   template <typename A>
   void Serialize(A* a) {
@@ -65,6 +73,9 @@ struct CategorizerConfig {
     a->Visit("min_at_hand_s", &min_at_hand_s);
     a->Visit("at_hand_share", &at_hand_share);
     a->Visit("max_still_while_hand_moves", &max_still_while_hand_moves);
+    a->Visit("max_motion_robot_still", &max_motion_robot_still);
+    a->Visit("joint_robot_correlation", &joint_robot_correlation);
+    a->Visit("robot_still_joint_speed", &robot_still_joint_speed);
   }
 };
 
@@ -85,6 +96,9 @@ struct EntityEvidence {
   double hand_moves_s[2] = {0, 0}, still_while_hand_moves_s[2] = {0, 0};
   /// Visible alone, and of that time at the image position and depth of a hand, s.
   double alone_s = 0, at_hand_s = 0;
+  /// Of self_motion_s: the time the robot's joint velocities were known, and of that the time
+  /// every joint was still, s.
+  double self_motion_joints_known_s = 0, self_motion_robot_still_s = 0;
   EntityCategory category = EntityCategory::kUnknown;
   double confidence = 0;
 
