@@ -64,6 +64,25 @@ bool AtHand(const SceneEntity& e, const ProjectedHand& hand, const CameraModel& 
   return false;
 }
 
+// One hand's evidence for one frame: the decayed sums behind the velocity correlation (entity x
+// hand, entity x entity, hand x hand; the squares get a floor of a tenth of the moving speed's, so
+// that noise is not correlation) and the decayed durations of the joint moving states
+// [entity moves][hand moves]. Without the hand's projection only the decay applies.
+void Accumulate(const std::optional<ProjectedHand>& hand, const Vec2& ve, bool moves, double decay, double dt,
+                double v2, double* eh, double* ee, double* hh, double (*joint)[2]) {
+  *eh *= decay;
+  *ee *= decay;
+  *hh *= decay;
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) joint[a][b] *= decay;
+  if (!hand) return;
+  const Vec2 vh = hand->velocity_px_s;
+  *eh += ve.dot(vh) * dt;
+  *ee += (ve.squaredNorm() + 0.1 * v2) * dt;
+  *hh += (vh.squaredNorm() + 0.1 * v2) * dt;
+  joint[moves][vh.squaredNorm() > v2] += dt;
+}
+
 }  // namespace
 
 Categorizer::Categorizer(const CategorizerConfig& config) : config_(config) {}
@@ -163,18 +182,9 @@ void Categorizer::Update(SceneEntities* scene, const Proprioception* propriocept
       const Vec2 ve = e.moving ? e.image_velocity_px_s : Vec2::Zero();
       const bool moves = e.moving && ve.squaredNorm() > v2;
       for (int h = 0; h < 2; ++h) {
-        ev.all_eh[h] *= decay;
-        ev.all_ee[h] *= decay;
-        ev.all_hh[h] *= decay;
-        for (auto& row : ev.all_joint[h])
-          for (double& x : row) x *= decay;
+        Accumulate(hands[h], ve, moves, decay, dt, v2, &ev.all_eh[h], &ev.all_ee[h], &ev.all_hh[h], ev.all_joint[h]);
         if (!hands[h]) continue;
-        const Vec2 vh = hands[h]->velocity_px_s;
-        const bool hand_moves = vh.squaredNorm() > v2;
-        ev.all_eh[h] += ve.dot(vh) * dt;
-        ev.all_ee[h] += (ve.squaredNorm() + 0.1 * v2) * dt;
-        ev.all_hh[h] += (vh.squaredNorm() + 0.1 * v2) * dt;
-        ev.all_joint[h][moves][hand_moves] += dt;
+        const bool hand_moves = hands[h]->velocity_px_s.squaredNorm() > v2;
         if (hand_moves && hands[h]->in_image) {
           ev.hand_moves_s[h] += dt;
           if (!connected && !moves) ev.still_while_hand_moves_s[h] += dt;
@@ -200,20 +210,8 @@ void Categorizer::Update(SceneEntities* scene, const Proprioception* propriocept
         }
         if (!moves) ev.still_alone_s += dt;
         // evidence about the robot: only from frames where the entity is alone
-        for (int h = 0; h < 2; ++h) {
-          ev.sum_eh[h] *= decay;
-          ev.sum_ee[h] *= decay;
-          ev.sum_hh[h] *= decay;
-          for (auto& row : ev.joint[h])
-            for (double& x : row) x *= decay;
-          if (!hands[h]) continue;
-          const Vec2 vh = hands[h]->velocity_px_s;
-          const bool hand_moves = vh.squaredNorm() > v2;
-          ev.sum_eh[h] += ve.dot(vh) * dt;
-          ev.sum_ee[h] += (ve.squaredNorm() + 0.1 * v2) * dt;  // a floor: noise is not correlation
-          ev.sum_hh[h] += (vh.squaredNorm() + 0.1 * v2) * dt;
-          ev.joint[h][moves][hand_moves] += dt;
-        }
+        for (int h = 0; h < 2; ++h)
+          Accumulate(hands[h], ve, moves, decay, dt, v2, &ev.sum_eh[h], &ev.sum_ee[h], &ev.sum_hh[h], ev.joint[h]);
       }
     }
     Decide(&ev);
