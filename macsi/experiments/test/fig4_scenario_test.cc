@@ -287,16 +287,16 @@ TEST(Fig4ScenarioTest, CaregiverPutsObjectDownRobotGraspsItCategoriesMasksAndIdA
   }
   EXPECT_GE(category.at("robot left hand").Rate(), 0.95);
   EXPECT_GE(category.at("robot right hand").Rate(), 0.95);
-  // Below the 95 % and its "no id switch" (measured pooled: caregiver 93 %, object 64 %,
-  // 5 switches; see the perception README's known limits): while the robot's hand closes on the
-  // can and lifts it, the hand's entity claims the can's pixels (the can, nearly without corners
-  // from above, has few features of its own to hold them), so the object is unmatched or seen
-  // under another id until the lift; and the caregiver's forearm at the image border is now and
-  // then a piece of its own. These guard the measured levels.
+  // Below the 95 % and its "no id switch" (measured pooled: caregiver 93 %, object 89 %,
+  // 4 switches, all in seed 3; see the perception README's known limits): while the robot's
+  // fingers close on the can, the hand's entity holds more of the can's visible pixels than the
+  // can's own, still entity, whose remembered mask no longer fits it, so the can is matched to the
+  // hand for a few frames; and the caregiver's forearm at the image border is now and then a piece
+  // of its own. These guard the measured levels.
   EXPECT_GE(category.at("caregiver hand").Rate(), 0.88);
-  EXPECT_GE(category.at("object").Rate(), 0.55);
+  EXPECT_GE(category.at("object").Rate(), 0.85);
   EXPECT_GT(identity_frames, 45);
-  EXPECT_LE(switches, 8);
+  EXPECT_LE(switches, 6);
 }
 
 }  // namespace

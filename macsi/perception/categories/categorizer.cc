@@ -190,14 +190,19 @@ void Categorizer::Update(SceneEntities* scene, const Proprioception* propriocept
           if (!connected && !moves) ev.still_while_hand_moves_s[h] += dt;
         }
       }
+      bool near = false;
       if (!connected) {
         ev.alone_s += dt;
-        bool near = false;
         for (int h = 0; h < 2; ++h)
           near = near || (hands[h] && AtHand(e, *hands[h], camera, config_.hand_radius_m, config_.hand_depth_m));
         if (near) ev.at_hand_s += dt;
       }
-      if (connected) {
+      // an entity that stood still and now moves at a robot hand moves with it (an object the
+      // hand carries, when the tracker sees no connection between their entities): not motion of
+      // its own
+      const bool carried = near && moves && ev.still_alone_s >= config_.min_still_s;
+      if (carried) ev.last_connected_s = now;
+      if (connected || carried) {
         if (moves) ev.moved_connected_s += dt;
       } else {
         const bool grace = now - ev.last_connected_s < config_.post_contact_grace_s;

@@ -353,6 +353,30 @@ void EntityTracker::UpdateFromMotion(const TrackingContext& ctx, std::vector<Fea
       seeds.at<uint8_t>(p) = 0;
       seed_owner.emplace_back(p, t.owner);
     }
+  // an entity found standing still (an object) keeps seeds over its last mask, carried by its
+  // features' mean motion: a can held by the hand has few corners of its own, and without them the
+  // hand's features would claim its pixels
+  for (int id : moving_ids) {
+    const Entity& e = entities_.at(id);
+    if (!e.seen_static || e.mask.empty()) continue;
+    cv::Point2f shift(0, 0);
+    int n_shift = 0;
+    for (const FeatureTrack& t : ts)
+      if (t.owner == id && t.history.size() >= 2) {
+        shift += t.history.back() - t.history[t.history.size() - 2];
+        ++n_shift;
+      }
+    if (n_shift) shift *= 1.f / n_shift;
+    const int step = 3 * ds;
+    for (int v = step / 2; v < e.mask.rows; v += step)
+      for (int u = step / 2; u < e.mask.cols; u += step) {
+        if (!e.mask.at<uint8_t>(v, u)) continue;
+        const cv::Point p(std::clamp(cvRound((e.box.x + u + shift.x) / ds), 0, small.width - 1),
+                          std::clamp(cvRound((e.box.y + v + shift.y) / ds), 0, small.height - 1));
+        seeds.at<uint8_t>(p) = 0;
+        seed_owner.emplace_back(p, id);
+      }
+  }
   cv::Mat dist, voronoi;
   cv::distanceTransform(seeds, dist, voronoi, cv::DIST_L2, 3, cv::DIST_LABEL_PIXEL);
   std::unordered_map<int, int> label_owner;
