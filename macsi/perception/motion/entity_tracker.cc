@@ -353,20 +353,24 @@ void EntityTracker::UpdateFromMotion(const TrackingContext& ctx, std::vector<Fea
       seeds.at<uint8_t>(p) = 0;
       seed_owner.emplace_back(p, t.owner);
     }
-  // an entity found standing still (an object) keeps seeds over its last mask, carried by its
-  // features' mean motion: a can held by the hand has few corners of its own, and without them the
+  // each moving entity's image motion since the last frame: its features' mean step
+  std::unordered_map<int, cv::Point2f> shifts;
+  {
+    std::unordered_map<int, int> steps;
+    for (const FeatureTrack& t : ts)
+      if (moving_ids.count(t.owner) && t.history.size() >= 2) {
+        shifts[t.owner] += t.history.back() - t.history[t.history.size() - 2];
+        ++steps[t.owner];
+      }
+    for (auto& [id, shift] : shifts) shift *= 1.f / steps[id];
+  }
+  // an entity found standing still (an object) keeps seeds over its last mask, carried by that
+  // motion: a can held by the hand has few corners of its own, and without them the
   // hand's features would claim its pixels
   for (int id : moving_ids) {
     const Entity& e = entities_.at(id);
     if (!e.seen_static || e.mask.empty()) continue;
-    cv::Point2f shift(0, 0);
-    int n_shift = 0;
-    for (const FeatureTrack& t : ts)
-      if (t.owner == id && t.history.size() >= 2) {
-        shift += t.history.back() - t.history[t.history.size() - 2];
-        ++n_shift;
-      }
-    if (n_shift) shift *= 1.f / n_shift;
+    const cv::Point2f shift = shifts[id];
     const int step = 3 * ds;
     for (int v = step / 2; v < e.mask.rows; v += step)
       for (int u = step / 2; u < e.mask.cols; u += step) {
@@ -424,14 +428,7 @@ void EntityTracker::UpdateFromMotion(const TrackingContext& ctx, std::vector<Fea
     if (area < 0.5 * e.area_px && !e.mask.empty()) {
       // the moving region lost most of the entity (it slows down, another mover claims its
       // pixels): its last mask, carried along by its features' motion, fills in
-      cv::Point2f shift(0, 0);
-      int n_shift = 0;
-      for (const FeatureTrack& t : ts)
-        if (t.owner == id && t.history.size() >= 2) {
-          shift += t.history.back() - t.history[t.history.size() - 2];
-          ++n_shift;
-        }
-      if (n_shift) shift *= 1.f / n_shift;
+      const cv::Point2f shift = shifts[id];
       const cv::Rect moved = e.box + cv::Point(cvRound(shift.x), cvRound(shift.y));
       const cv::Rect r = moved & cv::Rect(0, 0, size.width, size.height);
       if (r.area() > 0) full(r) |= e.mask(r - moved.tl());
