@@ -217,12 +217,20 @@ Fig4Result RunAndScore(const std::string& object, const std::string& side, uint6
                       ev->MutualInformation(Arm::kRight, true).value_or(-1), ev->still_while_hand_moves_s[0],
                       ev->hand_moves_s[0], ev->still_while_hand_moves_s[1], ev->hand_moves_s[1]);
         if (ev) std::printf(" | at hand %.2f of %.2f", ev->at_hand_s, ev->alone_s);
+        std::printf(" | %d px, held by", px);
+        for (const SceneEntity& e : f.scene.entities) {
+          if (!e.visible || e.area_px == 0) continue;
+          const cv::Rect roi = e.box & cv::Rect(0, 0, thing.truth.cols, thing.truth.rows);
+          const int shared = roi.area() ? cv::countNonZero(thing.truth(roi) & e.mask(roi - e.box.tl())) : 0;
+          if (shared > 0) std::printf(" %d %s (%d)", e.id, perception::CategoryName(e.category), shared);
+        }
         std::printf("\n");
       }
     }
     if (dump && f.frame.index % 3 == 0) {
       char name[64];
-      std::snprintf(name, sizeof(name), "/fig4_%04lld.png", static_cast<long long>(f.frame.index));
+      std::snprintf(name, sizeof(name), "/fig4_s%llu_%04lld.png", static_cast<unsigned long long>(seed),
+                    static_cast<long long>(f.frame.index));
       cv::imwrite(std::string(dump) + name, perception::DrawSceneEntities(f.frame.bgr, f.scene));
     }
     if (f.phase == "take" && res.true_at_take.isZero()) res.true_at_take = state.pose.translation();
@@ -245,7 +253,9 @@ TEST(Fig4ScenarioTest, CaregiverPutsObjectDownRobotGraspsItCategoriesMasksAndIdA
   std::map<std::string, Score> category;
   std::vector<double> iou_medians;
   int switches = 0, identity_frames = 0;
-  for (const uint64_t seed : {1, 2, 3}) {
+  std::vector<uint64_t> seeds = {1, 2, 3};
+  if (const char* only = std::getenv("MACSI_TEST_FIG4_SEED")) seeds = {std::strtoull(only, nullptr, 10)};  // debugging
+  for (const uint64_t seed : seeds) {
     const Fig4Result r = RunAndScore("blue_soda_can", "upright", seed);
     std::printf("fig4 on MuJoCo, seed %llu: %dx%d, 30 Hz, depth noise on, %lld frames, %.1f s simulated, %.1f s wall\n",
                 static_cast<unsigned long long>(seed), kWidth, kHeight, static_cast<long long>(r.frames),
@@ -287,13 +297,12 @@ TEST(Fig4ScenarioTest, CaregiverPutsObjectDownRobotGraspsItCategoriesMasksAndIdA
   }
   EXPECT_GE(category.at("robot left hand").Rate(), 0.95);
   EXPECT_GE(category.at("robot right hand").Rate(), 0.95);
-  // Below the 95 % and its "no id switch" (measured pooled: caregiver 93 %, object 89 %,
-  // 4 switches, all in seed 3; see the perception README's known limits): while the robot's
-  // fingers close on the can, the hand's entity holds more of the can's visible pixels than the
-  // can's own, still entity, whose remembered mask no longer fits it, so the can is matched to the
-  // hand for a few frames; and the caregiver's forearm at the image border is now and then a piece
-  // of its own. These guard the measured levels.
-  EXPECT_GE(category.at("caregiver hand").Rate(), 0.88);
+  EXPECT_GE(category.at("caregiver hand").Rate(), 0.95);
+  // Below the 95 % and its "no id switch" (measured pooled: object 89 %, 4 switches, all
+  // in seed 3; see the perception README's known limits): while the robot's fingers close on the
+  // can and lift it, the can has few features of its own and its remembered mask no longer fits
+  // it, so its visible pixels go to the hand's entity (seed 2, after the lift) or its entity
+  // takes part of the hand (seed 3) for a few frames. These guard the measured levels.
   EXPECT_GE(category.at("object").Rate(), 0.85);
   EXPECT_GT(identity_frames, 45);
   EXPECT_LE(switches, 6);

@@ -129,7 +129,8 @@ void Categorizer::Decide(EntityEvidence* ev) const {
   } else if (ev->self_motion_s < config_.min_self_motion_s && arm_piece) {
     ev->category = EntityCategory::kRobotPart;
     ev->confidence = std::min(1.0, 0.5 * (corr_all + *mi_all));
-  } else if (ev->self_motion_s >= config_.min_self_motion_s) {
+  } else if (ev->self_motion_s >= config_.min_self_motion_s ||
+             (ev->born_moving && ev->self_motion_s >= config_.min_self_motion_born_moving_s)) {
     // moved only while the robot moved, and roughly with one of its hands
     const bool with_robot_only = ev->self_motion_joints_known_s >= 0.8 * ev->self_motion_s &&
                                  ev->self_motion_robot_still_s <= config_.max_motion_robot_still * ev->self_motion_joints_known_s &&
@@ -181,6 +182,8 @@ void Categorizer::Update(SceneEntities* scene, const Proprioception* propriocept
     if (e.visible && !scene->camera_moving) {
       const Vec2 ve = e.moving ? e.image_velocity_px_s : Vec2::Zero();
       const bool moves = e.moving && ve.squaredNorm() > v2;
+      if (!ev.seen) ev.born_moving = e.moving && !connected;
+      ev.seen = true;
       for (int h = 0; h < 2; ++h) {
         Accumulate(hands[h], ve, moves, decay, dt, v2, &ev.all_eh[h], &ev.all_ee[h], &ev.all_hh[h], ev.all_joint[h]);
         if (!hands[h]) continue;

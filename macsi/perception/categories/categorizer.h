@@ -40,6 +40,10 @@ struct CategorizerConfig {
   double moving_speed_px_s = 20;     ///< image speed above which an entity or a hand moves
   double min_self_motion_s = 0.4;    ///< an entity that moved alone this long is a robot or human part
   double min_still_s = 0.3;          ///< an entity that stood still alone this long may be an object
+  /// An entity that came into view moving on its own (a piece of a body entering the image, not
+  /// an object, which is first seen at rest or carried) is a robot or human part after moving
+  /// alone this long, even if it then rests.
+  double min_self_motion_born_moving_s = 0.2;
   double robot_correlation = 0.6;    ///< velocity correlation with a hand above which: robot part
   double robot_mutual_information = 0.25;  ///< normalised MI of the moving states above which: robot
   double post_contact_grace_s = 1.5; ///< motion this soon after a connection is not self-motion (an
@@ -65,6 +69,7 @@ struct CategorizerConfig {
     a->Visit("moving_speed_px_s", &moving_speed_px_s);
     a->Visit("min_self_motion_s", &min_self_motion_s);
     a->Visit("min_still_s", &min_still_s);
+    a->Visit("min_self_motion_born_moving_s", &min_self_motion_born_moving_s);
     a->Visit("robot_correlation", &robot_correlation);
     a->Visit("robot_mutual_information", &robot_mutual_information);
     a->Visit("post_contact_grace_s", &post_contact_grace_s);
@@ -99,6 +104,9 @@ struct EntityEvidence {
   /// Of self_motion_s: the time the robot's joint velocities were known, and of that the time
   /// every joint was still, s.
   double self_motion_joints_known_s = 0, self_motion_robot_still_s = 0;
+  /// Seen for the first time moving alone (not with a partner).
+  bool born_moving = false;
+  bool seen = false;
   EntityCategory category = EntityCategory::kUnknown;
   double confidence = 0;
 

@@ -83,6 +83,27 @@ TEST(CategorizerTest, AnObjectMovedOnlyWhileConnectedStaysAnObject) {
   EXPECT_GT(cat.Evidence(7)->moved_connected_s, 1.5);
 }
 
+// A piece of the caregiver's forearm comes into view moving on its own for a quarter of a second,
+// then rests with her hand: a human part. An object first seen at rest that then moves as long
+// alone (nudged) is not.
+TEST(CategorizerTest, AnEntityThatEnteredMovingOnItsOwnStaysAPartWhenItRests) {
+  Categorizer cat{CategorizerConfig{}};
+  SceneEntities scene;
+  for (int f = 0; f < 60; ++f) {
+    scene.time_s = f / 30.0;
+    const bool piece_moves = f < 8;                 // 0.27 s, under min_self_motion_s
+    const bool object_moves = f >= 20 && f < 28;    // the same time, after resting
+    scene.entities = {Entity(1, piece_moves ? Vec2(90, 0) : Vec2(0, 0), piece_moves),
+                      Entity(2, object_moves ? Vec2(90, 0) : Vec2(0, 0), object_moves)};
+    cat.Update(&scene, nullptr, OverheadCamera());
+  }
+  EXPECT_TRUE(cat.Evidence(1)->born_moving);
+  EXPECT_LT(cat.Evidence(1)->self_motion_s, CategorizerConfig{}.min_self_motion_s);
+  EXPECT_EQ(scene.entities[0].category, EntityCategory::kHumanPart);
+  EXPECT_FALSE(cat.Evidence(2)->born_moving);
+  EXPECT_EQ(scene.entities[1].category, EntityCategory::kObject);
+}
+
 // --- synthetic RGB-D interaction, all bodies of the same colour ------------------------------
 
 struct Key {
