@@ -178,8 +178,9 @@ Fig4Result RunAndScore(const std::string& object, const std::string& side, uint6
           const double iou = m ? IoU(perception::FullMask(*m, f.scene.image_size), thing.truth) : 0.0;
           (res.touched_s < 0 ? res.object_iou : res.grasp_iou).push_back(iou);
           if (dump)
-            std::printf("  iou t=%.2f %s: %.2f id %d %s, %d px\n", t, f.phase.c_str(), iou, m ? m->id : 0,
-                        m ? perception::CategoryName(m->category) : "-", px);
+            std::printf("  iou t=%.2f %s: %.2f id %d %s, %d px; entity %s, %d px, %d features\n", t, f.phase.c_str(),
+                        iou, m ? m->id : 0, m ? perception::CategoryName(m->category) : "-", px,
+                        m ? (m->moving ? "moving" : "still") : "-", m ? m->area_px : 0, m ? m->num_features : 0);
         }
         if (on_table && t >= res.put_down_s + kJudgeAfterS) {
           ++res.identity_frames;
@@ -298,7 +299,7 @@ TEST(Fig4ScenarioTest, CaregiverPutsObjectDownRobotGraspsItCategoriesMasksAndIdA
   EXPECT_GE(category.at("robot left hand").Rate(), 0.95);
   EXPECT_GE(category.at("robot right hand").Rate(), 0.95);
   EXPECT_GE(category.at("caregiver hand").Rate(), 0.95);
-  // Below the 95 % and its "no id switch" (measured pooled: object 89 %, 4 switches, all
+  // Below the 95 % and its "no id switch" (measured pooled: object 89 %, 2 switches, all
   // in seed 3; see the perception README's known limits): while the robot's fingers close on the
   // can and lift it, the can has few features of its own and its remembered mask no longer fits
   // it, so its visible pixels go to the hand's entity (seed 2, after the lift) or its entity

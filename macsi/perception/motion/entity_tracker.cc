@@ -626,6 +626,23 @@ SceneEntities EntityTracker::Finish(const TrackingContext& ctx, const std::vecto
   }
   out.labels = labels;
   labels.convertTo(owner_map_, CV_32S);
+  // a new feature on a still entity belongs to it at once, but not where something nearer now
+  // covers its remembered surface (a hand that stopped over it)
+  seed_owner_map_ = owner_map_.clone();
+  if (!ctx.depth.empty()) {
+    const float tol = static_cast<float>(config_.still_depth_tolerance_m);
+    for (const auto& [id, e] : entities_) {
+      if (e.moving || !e.visible || e.depth.size() != e.mask.size()) continue;
+      const cv::Rect r = e.box & cv::Rect(0, 0, size.width, size.height);
+      for (int v = r.y; v < r.br().y; ++v) {
+        const float* z0 = e.depth.ptr<float>(v - e.box.y);
+        const float* z = ctx.depth.ptr<float>(v);
+        int* o = seed_owner_map_.ptr<int>(v);
+        for (int u = r.x; u < r.br().x; ++u)
+          if (o[u] == id && z0[u - e.box.x] > 0 && z[u] > 0 && z[u] < z0[u - e.box.x] - tol) o[u] = 0;
+      }
+    }
+  }
   return out;
 }
 

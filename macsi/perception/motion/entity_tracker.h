@@ -121,6 +121,9 @@ class EntityTracker {
 
   /// CV_32S image of entity ids (0 = none) of the last Finish(), for seeding features.
   const cv::Mat& owner_map() const { return owner_map_; }
+  /// The owner of a feature seeded now at each pixel (CV_32S): owner_map() without the pixels of
+  /// still entities that something nearer now covers.
+  const cv::Mat& seed_owner_map() const { return seed_owner_map_; }
   /// Entities that would like more features (few alive), by id.
   std::vector<int> EntitiesNeedingFeatures(int min_features) const;
   int num_entities() const { return static_cast<int>(entities_.size()); }
@@ -163,6 +166,7 @@ class EntityTracker {
   int next_id_ = 1;
   int64_t frame_ = 0;
   cv::Mat owner_map_;
+  cv::Mat seed_owner_map_;
 };
 
 }  // namespace macsi::perception

@@ -111,7 +111,7 @@ SceneEntities MotionPipeline::Process(const RgbdFrame& frame) {
     }
     // a feature seeded on a moving entity belongs to it only once it moves with it (the moving
     // region also covers background); on still entities it belongs to them at once
-    cv::Mat owners = entities_.owner_map().clone();
+    cv::Mat owners = entities_.seed_owner_map().clone();
     for (const SceneEntity& e : scene.entities) {
       if (!e.moving || !e.visible) continue;
       const cv::Rect r = e.box & cv::Rect(0, 0, owners.cols, owners.rows);
