@@ -112,6 +112,7 @@ chains:
       speed: 0.25          # m/s of the stroke
       max_travel: 0.25     # m without contact before giving up
       contact_force: 0.4   # N of resistance meaning contact
+      ramp: 0.08           # s to reach the stroke's speed and to brake from it
     arm_y: "target.y - 0.02"
     let:
       - start: "vec(target.x, target.y - gap, push_height)"
@@ -121,7 +122,7 @@ chains:
       - {do: open, aperture: 0, duration: 0.3}
       - {do: reach, at: "start + vec(0, 0, clearance)", yaw: 0, tilt: tilt, path: joint}
       - {do: reach, at: start, yaw: 0, tilt: tilt, speed: 0.2}
-      - {do: push, direction: "vec(0, 1, 0)", speed: speed, after_contact: stroke, max_travel: max_travel, contact_force: contact_force}
+      - {do: push, direction: "vec(0, 1, 0)", speed: speed, after_contact: stroke, max_travel: max_travel, contact_force: contact_force, ramp: ramp}
       - {chain: withdraw}
   - name: push_right
     doc: the mirror of push_left, along -y
@@ -134,6 +135,7 @@ chains:
       speed: 0.25
       max_travel: 0.25
       contact_force: 0.4
+      ramp: 0.08
     arm_y: "target.y + 0.02"
     let:
       - start: "vec(target.x, target.y + gap, push_height)"
@@ -143,7 +145,7 @@ chains:
       - {do: open, aperture: 0, duration: 0.3}
       - {do: reach, at: "start + vec(0, 0, clearance)", yaw: 0, tilt: tilt, path: joint}
       - {do: reach, at: start, yaw: 0, tilt: tilt, speed: 0.2}
-      - {do: push, direction: "vec(0, -1, 0)", speed: speed, after_contact: stroke, max_travel: max_travel, contact_force: contact_force}
+      - {do: push, direction: "vec(0, -1, 0)", speed: speed, after_contact: stroke, max_travel: max_travel, contact_force: contact_force, ramp: ramp}
       - {chain: withdraw}
   - name: rotate
     doc: take, lift, lower it back turned about the vertical by `angle`, release, withdraw

@@ -54,6 +54,7 @@ void PushExperimentConfig::Validate() const {
   if (!(stroke_m > 0 && stroke_m < 0.15))
     Fail("push experiment config: stroke_m must be in (0, 0.15) m (a box moves about the stroke), not ", stroke_m);
   if (!(speed_m_s > 0)) Fail("push experiment config: speed_m_s must be positive");
+  if (!(ramp_s >= 0 && ramp_s <= 0.5)) Fail("push experiment config: ramp_s must be in [0, 0.5] s, not ", ramp_s);
   if (!(start_clearance_m > 0.02)) Fail("push experiment config: start_clearance_m must exceed the paddle's half thickness (0.02 m)");
   if (!(still_period_s > 0) || still_checks < 1 || still_max_pixels < 0 || !(still_timeout_s > 0))
     Fail("push experiment config: inconsistent stillness settings");
@@ -73,6 +74,7 @@ PushExperimentConfig ReadPushExperimentConfig(const fs::path& path) {
   r.Read("seed", &c.seed);
   r.Read("stroke_m", &c.stroke_m);
   r.Read("speed_m_s", &c.speed_m_s);
+  r.Read("ramp_s", &c.ramp_s);
   r.Read("start_clearance_m", &c.start_clearance_m);
   r.Read("still_period_s", &c.still_period_s);
   r.Read("still_grey_levels", &c.still_grey_levels);
@@ -111,6 +113,7 @@ json ToJson(const PushExperimentConfig& c) {
   j["arm"] = "right";
   j["stroke_m"] = c.stroke_m;
   j["speed_m_s"] = c.speed_m_s;
+  j["ramp_s"] = c.ramp_s;
   j["start_clearance_m"] = c.start_clearance_m;
   j["still"] = {{"period_s", c.still_period_s}, {"grey_levels", c.still_grey_levels},
                 {"max_pixels", c.still_max_pixels}, {"checks", c.still_checks}, {"timeout_s", c.still_timeout_s}};
@@ -406,6 +409,7 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
       req.target = before->centroid_robot;
       req.params["stroke"] = config.stroke_m;
       req.params["speed"] = config.speed_m_s;
+      req.params["ramp"] = config.ramp_s;
       req.params["gap"] = before->centroid_robot.y() - RightEdgeY(pre.frame, *before) + config.start_clearance_m;
       const action::ActionOutcome outcome = robot.Execute(req, observer);
       rec["push"] = {{"success", outcome.success}, {"contact", outcome.push.contact},

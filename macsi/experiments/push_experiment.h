@@ -9,7 +9,7 @@
 /// the objects fall into the paper's rolling classes (Fig. 13).
 ///
 /// The push is the push_left primitive at one fixed stroke for every object: the right hand, a
-/// vertical paddle, starts beside the object's perceived right edge and moves along +y at 0.25
+/// vertical paddle, starts beside the object's perceived right edge and moves along +y at 0.35
 /// m/s until it has travelled `stroke_m` beyond the point where it first felt the object.
 ///
 /// Each object is its own run (a world holding that object alone, a fresh appearance model, seeded
@@ -45,12 +45,15 @@ struct PushExperimentConfig {
   std::vector<std::string> objects;
   int trials = 30;  ///< pushes per object (the paper: 30)
   uint64_t seed = 1;
-  /// The push: hand travel after first contact (m) and speed (m/s) of the push_left stroke, the
-  /// same for every object. At the primitive's default 0.25 m/s the hand's paddle keeps a ball
-  /// from spinning until it brakes, and the ball leaves it at about 0.1 m/s: nothing rolls
-  /// beyond 0.15 m. At 0.5 m/s a box still moves about 0.1 m (< 0.15 m).
+  /// The push: hand travel after first contact (m), speed (m/s) and acceleration/braking ramp
+  /// (s) of the push_left stroke, the same for every object. The closed hand pushes with the
+  /// hard backs of its fingers, which do not hold a ball or a lying can from rolling: at 0.35 m/s
+  /// the balls roll on about 0.3 m after the hand stops (0.38–0.41 m in all, within the 0.5 m the
+  /// view holds), a can lying across the push 0.2 m, and a box moves about 0.08 m (< 0.15 m). At
+  /// 0.5 m/s the balls roll out of view.
   double stroke_m = 0.08;
-  double speed_m_s = 0.5;
+  double speed_m_s = 0.35;
+  double ramp_s = 0.08;
   /// The hand starts this far (m) to the right (−y) of the object's perceived right edge (the
   /// paddle is 4 cm thick: its face is half of that closer).
   double start_clearance_m = 0.06;

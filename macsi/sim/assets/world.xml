@@ -35,6 +35,13 @@
       <default class="hand">
         <geom contype="4" conaffinity="3" rgba="0.75 0.76 0.8 1" condim="4" friction="1.2 0.02 0.0001"/>
       </default>
+      <!-- the hard plastic backs of the fingers, a millimetre proud of the rubber pads: the face
+           a closed hand pushes with. Their friction (priority over the object's) is that of
+           plastic, and they do not resist rolling, so a ball or a lying can rolls off them
+           rather than being dragged. Not drawn. -->
+      <default class="shell">
+        <geom contype="4" conaffinity="3" condim="3" friction="0.3 0.005 0.0001" priority="1" group="3" rgba="0 0 0 0" mass="0"/>
+      </default>
       <default class="pad">
         <geom contype="4" conaffinity="3" rgba="0.25 0.25 0.28 1" condim="4" friction="1.6 0.03 0.0001" solref="0.004 1" solimp="0.95 0.99 0.001"/>
         <joint type="slide" damping="8" armature="0.01"/>
@@ -127,11 +134,13 @@
               <body name="l_finger_a" pos="0 0 -0.06">
                 <joint name="l_finger_a" class="pad" axis="0 1 0" range="0 0.06"/>
                 <geom name="l_pad_a" class="pad" type="box" pos="0 0.012 -0.04" size="0.022 0.008 0.045"/>
+                <geom name="l_back_a" class="shell" type="box" pos="0 0.021 -0.04" size="0.022 0.001 0.045"/>
                 <site name="l_touch_a" type="box" pos="0 0.004 -0.04" size="0.023 0.004 0.046" rgba="0 0 0 0"/>
               </body>
               <body name="l_finger_b" pos="0 0 -0.06">
                 <joint name="l_finger_b" class="pad" axis="0 -1 0" range="0 0.06"/>
                 <geom name="l_pad_b" class="pad" type="box" pos="0 -0.012 -0.04" size="0.022 0.008 0.045"/>
+                <geom name="l_back_b" class="shell" type="box" pos="0 -0.021 -0.04" size="0.022 0.001 0.045"/>
                 <site name="l_touch_b" type="box" pos="0 -0.004 -0.04" size="0.023 0.004 0.046" rgba="0 0 0 0"/>
               </body>
             </body>
@@ -162,11 +171,13 @@
               <body name="r_finger_a" pos="0 0 -0.06">
                 <joint name="r_finger_a" class="pad" axis="0 -1 0" range="0 0.06"/>
                 <geom name="r_pad_a" class="pad" type="box" pos="0 -0.012 -0.04" size="0.022 0.008 0.045"/>
+                <geom name="r_back_a" class="shell" type="box" pos="0 -0.021 -0.04" size="0.022 0.001 0.045"/>
                 <site name="r_touch_a" type="box" pos="0 -0.004 -0.04" size="0.023 0.004 0.046" rgba="0 0 0 0"/>
               </body>
               <body name="r_finger_b" pos="0 0 -0.06">
                 <joint name="r_finger_b" class="pad" axis="0 1 0" range="0 0.06"/>
                 <geom name="r_pad_b" class="pad" type="box" pos="0 0.012 -0.04" size="0.022 0.008 0.045"/>
+                <geom name="r_back_b" class="shell" type="box" pos="0 0.021 -0.04" size="0.022 0.001 0.045"/>
                 <site name="r_touch_b" type="box" pos="0 0.004 -0.04" size="0.023 0.004 0.046" rgba="0 0 0 0"/>
               </body>
             </body>

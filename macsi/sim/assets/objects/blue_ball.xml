@@ -6,6 +6,6 @@
   </asset>
   <body name="blue_ball" childclass="object">
     <inertial pos="0 0 0" mass="0.06" diaginertia="0.00006 0.00006 0.00006"/>
-    <geom name="blue_ball_shell" type="sphere" pos="0 0 0" size="0.05" material="blue_ball_rubber" condim="6" friction="0.7 0.005 0.0015"/>
+    <geom name="blue_ball_shell" type="sphere" pos="0 0 0" size="0.05" material="blue_ball_rubber" condim="6" friction="0.7 0.005 0.0025"/>
   </body>
 </mujoco>

@@ -6,6 +6,6 @@
   </asset>
   <body name="violet_sphere" childclass="object">
     <inertial pos="0 0 0" mass="0.08" diaginertia="0.0001 0.0001 0.0001"/>
-    <geom name="violet_sphere_shell" type="sphere" pos="0 0 0" size="0.055" material="violet_sphere_plastic" condim="6" friction="0.7 0.005 0.0015"/>
+    <geom name="violet_sphere_shell" type="sphere" pos="0 0 0" size="0.055" material="violet_sphere_plastic" condim="6" friction="0.7 0.005 0.0025"/>
   </body>
 </mujoco>

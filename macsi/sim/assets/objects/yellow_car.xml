@@ -18,12 +18,12 @@
     <geom name="yellow_car_lamp_l" class="visual" type="box" pos="-0.0702 0.022 0.038" size="0.0005 0.008 0.005" material="yellow_car_light"/>
     <geom name="yellow_car_lamp_r" class="visual" type="box" pos="-0.0702 -0.022 0.038" size="0.0005 0.008 0.005" material="yellow_car_light"/>
     <body name="yellow_car_axle_front" pos="0.045 0 0.018">
-      <joint name="yellow_car_axle_front" type="hinge" axis="0 1 0" damping="0.00002" armature="0.00001"/>
+      <joint name="yellow_car_axle_front" type="hinge" axis="0 1 0" damping="0.00008" armature="0.00001"/>
       <geom name="yellow_car_wheel_fl" type="cylinder" pos="0 0.027 0" euler="90 0 0" size="0.018 0.007" material="yellow_car_tyre" friction="1.0 0.005 0.0001" mass="0.008"/>
       <geom name="yellow_car_wheel_fr" type="cylinder" pos="0 -0.027 0" euler="90 0 0" size="0.018 0.007" material="yellow_car_tyre" friction="1.0 0.005 0.0001" mass="0.008"/>
     </body>
     <body name="yellow_car_axle_rear" pos="-0.045 0 0.018">
-      <joint name="yellow_car_axle_rear" type="hinge" axis="0 1 0" damping="0.00002" armature="0.00001"/>
+      <joint name="yellow_car_axle_rear" type="hinge" axis="0 1 0" damping="0.00008" armature="0.00001"/>
       <geom name="yellow_car_wheel_rl" type="cylinder" pos="0 0.027 0" euler="90 0 0" size="0.018 0.007" material="yellow_car_tyre" friction="1.0 0.005 0.0001" mass="0.008"/>
       <geom name="yellow_car_wheel_rr" type="cylinder" pos="0 -0.027 0" euler="90 0 0" size="0.018 0.007" material="yellow_car_tyre" friction="1.0 0.005 0.0001" mass="0.008"/>
     </body>

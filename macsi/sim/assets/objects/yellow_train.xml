@@ -17,17 +17,17 @@
     <geom name="yellow_train_window_l" class="visual" type="box" pos="-0.05 0.0322 0.092" size="0.015 0.0005 0.012" material="yellow_train_window"/>
     <geom name="yellow_train_window_r" class="visual" type="box" pos="-0.05 -0.0322 0.092" size="0.015 0.0005 0.012" material="yellow_train_window"/>
     <body name="yellow_train_axle1" pos="0.055 0 0.017">
-      <joint name="yellow_train_axle1" type="hinge" axis="0 1 0" damping="0.00002" armature="0.00001"/>
+      <joint name="yellow_train_axle1" type="hinge" axis="0 1 0" damping="0.00003" armature="0.00001"/>
       <geom name="yellow_train_wheel1l" type="cylinder" pos="0 0.025 0" euler="90 0 0" size="0.017 0.006" material="yellow_train_black" friction="1.0 0.005 0.0001" mass="0.006"/>
       <geom name="yellow_train_wheel1r" type="cylinder" pos="0 -0.025 0" euler="90 0 0" size="0.017 0.006" material="yellow_train_black" friction="1.0 0.005 0.0001" mass="0.006"/>
     </body>
     <body name="yellow_train_axle2" pos="0 0 0.017">
-      <joint name="yellow_train_axle2" type="hinge" axis="0 1 0" damping="0.00002" armature="0.00001"/>
+      <joint name="yellow_train_axle2" type="hinge" axis="0 1 0" damping="0.00003" armature="0.00001"/>
       <geom name="yellow_train_wheel2l" type="cylinder" pos="0 0.025 0" euler="90 0 0" size="0.017 0.006" material="yellow_train_black" friction="1.0 0.005 0.0001" mass="0.006"/>
       <geom name="yellow_train_wheel2r" type="cylinder" pos="0 -0.025 0" euler="90 0 0" size="0.017 0.006" material="yellow_train_black" friction="1.0 0.005 0.0001" mass="0.006"/>
     </body>
     <body name="yellow_train_axle3" pos="-0.055 0 0.017">
-      <joint name="yellow_train_axle3" type="hinge" axis="0 1 0" damping="0.00002" armature="0.00001"/>
+      <joint name="yellow_train_axle3" type="hinge" axis="0 1 0" damping="0.00003" armature="0.00001"/>
       <geom name="yellow_train_wheel3l" type="cylinder" pos="0 0.025 0" euler="90 0 0" size="0.017 0.006" material="yellow_train_black" friction="1.0 0.005 0.0001" mass="0.006"/>
       <geom name="yellow_train_wheel3r" type="cylinder" pos="0 -0.025 0" euler="90 0 0" size="0.017 0.006" material="yellow_train_black" friction="1.0 0.005 0.0001" mass="0.006"/>
     </body>
