@@ -83,8 +83,11 @@ TEST_F(PushExperimentTest, TwoRunsAgreeAndTheResultsHoldWhatTheFiguresRead) {
     EXPECT_LT(o["perceived_vs_true_error_m"]["x"].get<double>(), 0.01) << id;
     EXPECT_LT(o["perceived_vs_true_error_m"]["y"].get<double>(), 0.01) << id;
   }
-  // a box moves less than 0.15 m under the study's stroke
+  // a box moves less than 0.15 m under the study's stroke; the ball rolls on off the backs of
+  // the fingers when the hand stops, and stays in view
   EXPECT_LT(a["objects"]["green_box"]["median_dy"].get<double>(), 0.15);
+  EXPECT_EQ(a["objects"]["blue_ball"]["rolling_class"], "rolls_freely");
+  EXPECT_LT(a["objects"]["blue_ball"]["median_dy"].get<double>(), 0.5);
   EXPECT_TRUE(a.contains("wall_s"));
   EXPECT_EQ(a["config"]["stroke_m"], c.stroke_m);
 
