@@ -299,16 +299,9 @@ TEST(Fig4ScenarioTest, CaregiverPutsObjectDownRobotGraspsItCategoriesMasksAndIdA
   EXPECT_GE(category.at("robot left hand").Rate(), 0.95);
   EXPECT_GE(category.at("robot right hand").Rate(), 0.95);
   EXPECT_GE(category.at("caregiver hand").Rate(), 0.95);
-  // Below the 95 % and its "no id switch" (measured pooled: object 84 %, 1 switch, in
-  // seed 3; see the perception README's known limits): while the robot's fingers close on the
-  // can and lift it, the can has few features of its own and its remembered mask no longer fits
-  // it, so its visible pixels go to the hand's entity (seed 2, after the lift) or its entity
-  // takes part of the hand (seed 3). How many frames that lasts changes with small differences in
-  // the grasp (seed 3: 73-89 % as the fingers' contact model changed), so these guard the measured
-  // levels with some room.
-  EXPECT_GE(category.at("object").Rate(), 0.80);
+  EXPECT_GE(category.at("object").Rate(), 0.95);
   EXPECT_GT(identity_frames, 45);
-  EXPECT_LE(switches, 6);
+  EXPECT_EQ(switches, 0);
 }
 
 }  // namespace

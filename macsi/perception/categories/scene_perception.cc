@@ -3,11 +3,12 @@
 namespace macsi::perception {
 
 ScenePerception::ScenePerception(const ScenePerceptionConfig& config, const AppearanceReidentifier* appearance)
-    : motion_(config.motion, appearance), categorizer_(config.categories) {}
+    : motion_(config.motion, appearance), categorizer_(config.categories), held_(config.held) {}
 
 SceneEntities ScenePerception::Process(const RgbdFrame& frame, const Proprioception* proprioception) {
   SceneEntities scene = motion_.Process(frame);
   categorizer_.Update(&scene, proprioception, frame.camera);
+  held_.Update(&scene, proprioception, frame.camera, frame.depth);
   return scene;
 }
 

@@ -7,6 +7,7 @@
 #include "macsi/common/proprioception.h"
 #include "macsi/common/rgbd_frame.h"
 #include "macsi/perception/categories/categorizer.h"
+#include "macsi/perception/categories/held_object.h"
 #include "macsi/perception/motion/motion_pipeline.h"
 
 namespace macsi::perception {
@@ -14,11 +15,13 @@ namespace macsi::perception {
 struct ScenePerceptionConfig {
   MotionPipelineConfig motion;
   CategorizerConfig categories;
+  HeldObjectConfig held;
 
   template <typename A>
   void Serialize(A* a) {
     a->Visit("motion", &motion);
     a->Visit("categories", &categories);
+    a->Visit("held", &held);
   }
 };
 
@@ -34,10 +37,12 @@ class ScenePerception {
 
   const MotionPipeline& motion() const { return motion_; }
   const Categorizer& categorizer() const { return categorizer_; }
+  const HeldObjects& held() const { return held_; }
 
  private:
   MotionPipeline motion_;
   Categorizer categorizer_;
+  HeldObjects held_;
 };
 
 }  // namespace macsi::perception
