@@ -76,6 +76,23 @@ def main():
     fig, ax = plt.subplots(figsize=(9, 4))
     ax.bar(range(len(order)), [objs[n]["median_dy"] for n in order],
            color=[CLASS_COLOURS.get(objs[n]["rolling_class"], "k") for n in order])
+    # each resting side's median as a marker, named where that side rolls
+    side_label = True
+    for x, n in enumerate(order):
+        sides = objs[n].get("by_side", {})
+        if len(sides) < 2:
+            continue
+        for side, b in sides.items():
+            if not b.get("measured"):
+                continue
+            cls = b.get("rolling_class", "does_not_roll")
+            ax.plot(x, b["median_dy"], marker="D", ms=5, ls="none", markeredgecolor="k", markeredgewidth=0.6,
+                    color="w" if cls == "does_not_roll" else CLASS_COLOURS.get(cls, "k"),
+                    label="median per resting side" if side_label else None)
+            side_label = False
+            if cls != "does_not_roll":
+                ax.annotate(side.replace("_", " "), (x, b["median_dy"]), textcoords="offset points", xytext=(6, 2),
+                            fontsize=7)
     ax.axhline(0.30, color="#d62728", ls="--", lw=1, label="0.30 m: rolls freely (spherical)")
     ax.axhline(0.15, color="#ff7f0e", ls="--", lw=1, label="0.15 m: rolls along an axis (cylinder, wheels)")
     ax.set_xticks(range(len(order)))
