@@ -106,7 +106,7 @@ struct EntityEvidence {
   double self_motion_joints_known_s = 0, self_motion_robot_still_s = 0;
   /// Seen for the first time moving alone (not with a partner).
   bool born_moving = false;
-  bool seen = false;
+  bool seen = false;  ///< visible in at least one frame so far
   EntityCategory category = EntityCategory::kUnknown;
   double confidence = 0;
 
