@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "macsi/perception/categories/hand_projection.h"
+#include "macsi/perception/motion/depth_geometry.h"
 
 namespace macsi::perception {
 
@@ -30,20 +31,10 @@ void Refresh(SceneEntity* e, const cv::Mat& labels, const cv::Rect& within, cons
   e->area_px = cv::countNonZero(e->mask);
   const cv::Moments mo = cv::moments(e->mask, true);
   e->image_centroid_px = Vec2(e->box.x + mo.m10 / mo.m00, e->box.y + mo.m01 / mo.m00);
-  if (depth.empty()) return;
-  Vec3 sum = Vec3::Zero();
-  int n = 0;
-  for (int v = 0; v < e->mask.rows; ++v)
-    for (int u = 0; u < e->mask.cols; ++u) {
-      if (!e->mask.at<uint8_t>(v, u)) continue;
-      const float z = depth.at<float>(e->box.y + v, e->box.x + u);
-      if (!(z > 0)) continue;
-      sum += camera.intrinsics.BackProject(e->box.x + u, e->box.y + v, z);
-      ++n;
-    }
-  if (n == 0) return;
-  e->centroid_camera = sum / n;
-  e->centroid_robot = camera.T_robot_camera * *e->centroid_camera;
+  const std::optional<Vec3> c = MeanSurfacePoint(e->mask, e->box, depth, camera.intrinsics);
+  if (!c) return;
+  e->centroid_camera = c;
+  e->centroid_robot = camera.T_robot_camera * *c;
 }
 
 }  // namespace

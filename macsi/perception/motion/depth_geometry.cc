@@ -10,6 +10,29 @@
 
 namespace macsi::perception {
 
+std::optional<Vec3> MeanSurfacePoint(const cv::Mat& mask, const cv::Rect& box, const cv::Mat& depth,
+                                     const CameraIntrinsics& intrinsics, int step_px, float* median_depth) {
+  if (median_depth) *median_depth = 0;
+  if (depth.empty()) return std::nullopt;
+  Vec3 sum = Vec3::Zero();
+  std::vector<float> zs;
+  for (int v = 0; v < mask.rows; v += step_px) {
+    const uint8_t* m = mask.ptr<uint8_t>(v);
+    const float* z = depth.ptr<float>(box.y + v) + box.x;
+    for (int u = 0; u < mask.cols; u += step_px) {
+      if (!m[u] || !(z[u] > 0)) continue;
+      sum += intrinsics.BackProject(box.x + u, box.y + v, z[u]);
+      zs.push_back(z[u]);
+    }
+  }
+  if (zs.empty()) return std::nullopt;
+  if (median_depth) {
+    std::nth_element(zs.begin(), zs.begin() + zs.size() / 2, zs.end());
+    *median_depth = zs[zs.size() / 2];
+  }
+  return sum / static_cast<double>(zs.size());
+}
+
 cv::Mat FillDepthHoles(const cv::Mat& depth, int max_radius_px) {
   MACSI_CHECK(depth.type() == CV_32F);
   cv::Mat out = depth.clone();

@@ -2,8 +2,11 @@
 /// Geometry on depth images (CV_32F metres, 0 = no measurement): hole filling, point maps,
 /// depth discontinuities, surface normals and concave creases between surfaces.
 
+#include <optional>
+
 #include <opencv2/core.hpp>
 
+#include "macsi/common/geometry.h"
 #include "macsi/common/rgbd_frame.h"
 
 namespace macsi::perception {
@@ -14,6 +17,13 @@ cv::Mat FillDepthHoles(const cv::Mat& depth, int max_radius_px);
 
 /// Per-pixel 3-D points in the camera optical frame (CV_32FC3, metres); invalid depth -> (0,0,0).
 cv::Mat PointMap(const cv::Mat& depth, const CameraIntrinsics& intrinsics);
+
+/// Mean 3-D point (camera optical frame, m) of the pixels of `mask` (CV_8U of box.size(), placed
+/// at `box` in `depth`) that have depth, visiting every `step_px`-th row and column; nullopt when
+/// none has. `median_depth` (optional) receives the median depth of those pixels, 0 without.
+std::optional<Vec3> MeanSurfacePoint(const cv::Mat& mask, const cv::Rect& box, const cv::Mat& depth,
+                                     const CameraIntrinsics& intrinsics, int step_px = 1,
+                                     float* median_depth = nullptr);
 
 /// Depth discontinuities: 255 where the pixel `span_px` away (right or down) differs by more than
 /// abs_m + rel * z (both pixels marked), or where a pixel with depth borders one without. A span

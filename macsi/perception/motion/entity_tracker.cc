@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "macsi/common/error.h"
+#include "macsi/perception/motion/depth_geometry.h"
 
 namespace macsi::perception {
 
@@ -39,30 +40,6 @@ EntityTracker::Entity& EntityTracker::NewEntity() {
   return it->second;
 }
 
-std::optional<Vec3> EntityTracker::MeanPoint(const cv::Mat& full_mask, const TrackingContext& ctx,
-                                             float* median_depth) {
-  *median_depth = 0;
-  if (ctx.depth.empty()) return std::nullopt;
-  const CameraIntrinsics& k = ctx.frame->camera.intrinsics;
-  const cv::Rect r = cv::boundingRect(full_mask);
-  const int step = r.area() > 4000 ? 2 : 1;
-  Vec3 sum = Vec3::Zero();
-  std::vector<float> zs;
-  for (int v = r.y; v < r.y + r.height; v += step) {
-    const uint8_t* m = full_mask.ptr<uint8_t>(v);
-    const float* z = ctx.depth.ptr<float>(v);
-    for (int u = r.x; u < r.x + r.width; u += step) {
-      if (!m[u] || !(z[u] > 0)) continue;
-      sum += k.BackProject(u, v, z[u]);
-      zs.push_back(z[u]);
-    }
-  }
-  if (zs.empty()) return std::nullopt;
-  std::nth_element(zs.begin(), zs.begin() + zs.size() / 2, zs.end());
-  *median_depth = zs[zs.size() / 2];
-  return sum / static_cast<double>(zs.size());
-}
-
 void EntityTracker::SetMask(Entity* e, const cv::Mat& full_mask, const TrackingContext& ctx) {
   const cv::Rect r = cv::boundingRect(full_mask);
   if (r.area() == 0) return;
@@ -73,7 +50,8 @@ void EntityTracker::SetMask(Entity* e, const cv::Mat& full_mask, const TrackingC
   const cv::Moments m = cv::moments(e->mask, true);
   if (m.m00 > 0) e->centroid_px = Vec2(r.x + m.m10 / m.m00, r.y + m.m01 / m.m00);
   float median = 0;
-  const std::optional<Vec3> c = MeanPoint(full_mask, ctx, &median);
+  const std::optional<Vec3> c =
+      MeanSurfacePoint(e->mask, r, ctx.depth, ctx.frame->camera.intrinsics, r.area() > 4000 ? 2 : 1, &median);
   if (c) {
     e->centroid_camera = c;
     e->surface_depth_m = median;

@@ -156,8 +156,6 @@ class EntityTracker {
                      const std::optional<Vec3>& centroid_camera, const cv::Mat& full_mask,
                      bool moving_only) const;
   void SetMask(Entity* e, const cv::Mat& full_mask, const TrackingContext& ctx);
-  static std::optional<Vec3> MeanPoint(const cv::Mat& full_mask, const TrackingContext& ctx,
-                                       float* median_depth);
 
   EntityTrackerConfig config_;
   const AppearanceReidentifier* appearance_;
