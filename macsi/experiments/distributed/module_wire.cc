@@ -158,7 +158,7 @@ json RecognitionToJson(const appearance::Recognition& r) {
   json views = json::array(), entities = json::array();
   for (const auto& v : r.views)
     views.push_back({{"view", v.view}, {"entity", v.entity}, {"label", v.label}, {"likelihood", v.likelihood},
-                     {"label_views", v.label_views}});
+                     {"probability", v.probability}, {"label_views", v.label_views}});
   for (const auto& e : r.entities)
     entities.push_back({{"entity", e.entity}, {"label", e.label}, {"likelihood", e.likelihood}, {"views", e.views}});
   return {{"views", views}, {"entities", entities}, {"unknown", r.unknown}, {"keypoints", r.keypoints},
@@ -169,7 +169,7 @@ appearance::Recognition RecognitionFromJson(const json& j) {
   appearance::Recognition r;
   for (const json& v : j.at("views"))
     r.views.push_back({v.at("view").get<uint32_t>(), v.at("entity").get<uint32_t>(), v.at("label").get<std::string>(),
-                       v.at("likelihood").get<double>(), v.at("label_views").get<int>()});
+                       v.at("likelihood").get<double>(), v.at("probability").get<double>(), v.at("label_views").get<int>()});
   for (const json& e : j.at("entities"))
     r.entities.push_back({e.at("entity").get<uint32_t>(), e.at("label").get<std::string>(),
                           e.at("likelihood").get<double>(), e.at("views").get<int>()});

@@ -179,11 +179,14 @@ Recognition AppearanceModel::RecognizeFiltered(const LowLevelFeatures& f,
   // entity likelihood: the entity is seen when either of its two best-matching views is (a
   // query between two learned poses resembles both), 1 - (1 - p1)(1 - p2)
   std::vector<int> entity_slot(entities_.size(), -1), entity_hits(entities_.size(), 0);
+  double evidence = 0.0;
+  for (const ViewScore& s : scores) evidence += s.score;
   for (const ViewScore& s : scores) {
     const ViewRecord& v = views_[s.view];
     const EntityRecord& e = entities_[v.entity];
     if (static_cast<int>(r.views.size()) < max_results)
-      r.views.push_back({s.view, v.entity, e.label, s.score, EntityViews(v.entity)});
+      r.views.push_back({s.view, v.entity, e.label, s.score, evidence > 0.0 ? s.score / evidence : 0.0,
+                         EntityViews(v.entity)});
     if (entity_slot[v.entity] < 0) {
       entity_slot[v.entity] = static_cast<int>(r.entities.size());
       r.entities.push_back({v.entity, e.label, s.score, EntityViews(v.entity)});

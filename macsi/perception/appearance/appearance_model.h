@@ -45,6 +45,12 @@ struct ViewMatch {
   /// p in [0, 1]: TF-IDF cosine of query and view, averaged over the scoring channels (keypoint
   /// geometry, keypoint-colour, colour) with the recognition weights
   double likelihood = 0;
+  /// The view's share of the evidence: its likelihood divided by the sum of the likelihoods of
+  /// every candidate view the query scored (the 50 best, or max_results if more), in [0, 1]. A
+  /// query that matches one view far better than the others gives it a probability near 1 even
+  /// when the cosine itself is low (an object with few keypoints); two equally matching views
+  /// share it.
+  double probability = 0;
   int label_views = 0;       ///< n: the number of known views of that label
 };
 

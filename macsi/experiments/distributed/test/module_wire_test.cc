@@ -118,7 +118,7 @@ TEST(DistributedModuleWire, SceneIsExact) {
 
 TEST(DistributedModuleWire, RecognitionDecisionAndRequest) {
   appearance::Recognition r;
-  r.views = {{3, 1, "gray_dog", 0.1 / 3, 2}, {7, 2, "cubes", 1e-300, 1}};
+  r.views = {{3, 1, "gray_dog", 0.1 / 3, 0.7 / 3, 2}, {7, 2, "cubes", 1e-300, 1e-299 / 3, 1}};
   r.entities = {{1, "gray_dog", 0.7 / 3, 2}};
   r.unknown = false;
   r.keypoints = 120;
@@ -126,6 +126,7 @@ TEST(DistributedModuleWire, RecognitionDecisionAndRequest) {
   ASSERT_EQ(r2.views.size(), 2u);
   EXPECT_EQ(r2.views[0].likelihood, r.views[0].likelihood);
   EXPECT_EQ(r2.views[1].likelihood, r.views[1].likelihood);
+  EXPECT_EQ(r2.views[1].probability, r.views[1].probability);
   EXPECT_EQ(r2.views[1].label, "cubes");
   EXPECT_EQ(r2.entities[0].likelihood, r.entities[0].likelihood);
   EXPECT_FALSE(r2.unknown);

@@ -58,6 +58,15 @@ TEST(AppearanceModelTest, RecognisesNewViewsOfLearnedObjects) {
         }
         EXPECT_EQ(r.views[j].label_views, m.ViewsOfLabel(r.views[j].label));
       }
+      // probabilities: the likelihoods over one normaliser, at most 1 in sum
+      double probability_sum = 0.0;
+      for (const ViewMatch& x : r.views) {
+        probability_sum += x.probability;
+        EXPECT_GT(x.probability, 0.0);
+        EXPECT_NEAR(x.probability * r.views[0].likelihood, x.likelihood * r.views[0].probability, 1e-12);
+      }
+      EXPECT_LE(probability_sum, 1.0 + 1e-9);
+      EXPECT_GE(r.views[0].probability, r.views[0].likelihood);
       // entities: ranked, each at least as likely as its best view, at most 1
       for (size_t j = 0; j < r.entities.size(); ++j) {
         const EntityMatch& e = r.entities[j];
