@@ -85,6 +85,12 @@ void CuriosityConfig::Read(YamlReader& reader) {
     else if (unmeasured == "max") unmeasured_interest = UnmeasuredInterest::kMax;
     else Fail(reader.context(), ": unmeasured_interest = '", unmeasured, "' (expected mean or max)");
   }
+  std::string small = SmallSampleRuleName(small_sample);
+  if (reader.Read("small_sample", &small)) {
+    if (small == "pad") small_sample = SmallSampleRule::kPad;
+    else if (small == "window") small_sample = SmallSampleRule::kWindow;
+    else Fail(reader.context(), ": small_sample = '", small, "' (expected pad or window)");
+  }
   reader.Read("greedy_share", &greedy_share);
   reader.Read("proportional_share", &proportional_share);
   reader.Read("uniform_share", &uniform_share);
@@ -113,6 +119,7 @@ nlohmann::json ToJson(const CuriosityConfig& config) {
   j["window"] = config.window;
   j["warmup_samples"] = config.warmup_samples;
   j["unmeasured_interest"] = UnmeasuredInterestName(config.unmeasured_interest);
+  j["small_sample"] = SmallSampleRuleName(config.small_sample);
   j["greedy_share"] = config.greedy_share;
   j["proportional_share"] = config.proportional_share;
   j["uniform_share"] = config.uniform_share;

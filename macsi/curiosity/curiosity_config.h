@@ -7,6 +7,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "macsi/curiosity/interest.h"
 #include "macsi/curiosity/parameter_space.h"
 
 namespace macsi {
@@ -63,6 +64,8 @@ struct CuriosityConfig {
   int warmup_samples = 1;
   /// Interest of the pairs with fewer than 2 competences (their progress is not measurable).
   UnmeasuredInterest unmeasured_interest = UnmeasuredInterest::kMean;
+  /// How a history of 2..window competences is read (interest.h).
+  SmallSampleRule small_sample = SmallSampleRule::kPad;
   /// After the warm-up, each choice is the pair of highest interest with this probability
   /// (ties broken uniformly), ...
   double greedy_share = 0.6;

@@ -1,5 +1,6 @@
 #include "macsi/curiosity/interest.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -32,7 +33,13 @@ double WindowProgress(std::span<const double> history, int window) {
   return std::abs(older - newer) / window;
 }
 
+const char* SmallSampleRuleName(SmallSampleRule rule) { return rule == SmallSampleRule::kWindow ? "window" : "pad"; }
+
 double Interest(std::span<const double> history, int window, double cost) {
+  return Interest(history, window, cost, SmallSampleRule::kPad);
+}
+
+double Interest(std::span<const double> history, int window, double cost, SmallSampleRule rule) {
   CheckWindow(window);
   if (!(cost > 0.0) || !std::isfinite(cost))
     Fail("interest: strategy cost kappa = ", cost, " (expected a finite number > 0)");
@@ -42,10 +49,13 @@ double Interest(std::span<const double> history, int window, double cost) {
   if (n < static_cast<size_t>(kMinMeasuredSamples)) return 0.0;
   if (n >= static_cast<size_t>(window) + 1) return WindowProgress(history, window) / cost;
 
-  // small-sample rule: pad at the front with gamma_1 up to delta + 1 entries
-  std::vector<double> padded(static_cast<size_t>(window) + 1 - n, history.front());
+  // small-sample rule: pad at the front with gamma_1 up to d + 1 entries, d = delta or the
+  // window the samples fill
+  const int d = rule == SmallSampleRule::kPad ? window : std::max(2, static_cast<int>(n - 1) / 2 * 2);
+  if (n >= static_cast<size_t>(d) + 1) return WindowProgress(history, d) / cost;
+  std::vector<double> padded(static_cast<size_t>(d) + 1 - n, history.front());
   padded.insert(padded.end(), history.begin(), history.end());
-  return WindowProgress(padded, window) / cost;
+  return WindowProgress(padded, d) / cost;
 }
 
 }  // namespace macsi::curiosity

@@ -31,4 +31,23 @@ inline constexpr int kMinMeasuredSamples = 2;
 /// Requires cost > 0 and finite competences.
 double Interest(std::span<const double> history, int window, double cost);
 
+/// How Interest() reads a history of 2 <= N <= delta competences (from N = delta + 1 on both give
+/// the exact formula).
+enum class SmallSampleRule {
+  /// extend the history backwards with gamma_1 to delta + 1 entries, same delta (Interest() above):
+  /// the progress shrunk in proportion to the missing samples
+  kPad,
+  /// the same formula over the window the samples fill: delta' = the largest even number <= N - 1
+  /// (2 for N = 2, the history then extended by gamma_1 once), so a pair is not ranked below a
+  /// well-sampled one merely for being sampled less: N = 2 gives |gamma_2 - gamma_1| / 2, N = 3
+  /// |gamma_3 - gamma_1| / 2, N = 4 |gamma_4 - gamma_2| / 2
+  kWindow,
+};
+
+/// "pad" or "window".
+const char* SmallSampleRuleName(SmallSampleRule rule);
+
+/// Interest() with the given small-sample rule.
+double Interest(std::span<const double> history, int window, double cost, SmallSampleRule rule);
+
 }  // namespace macsi::curiosity

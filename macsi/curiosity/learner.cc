@@ -224,7 +224,7 @@ void CuriosityLearner::Report(int task, int strategy, double competence) {
   history.push_back(competence);
   episodes_[p].push_back({pending_->parameters, progress});
   measured_interests_[p] = curiosity::Interest(
-      history, config_.window, config_.strategies[static_cast<size_t>(strategy)].cost);
+      history, config_.window, config_.strategies[static_cast<size_t>(strategy)].cost, config_.small_sample);
   UpdateInterests();
   ++steps_;
   pending_.reset();
@@ -349,7 +349,7 @@ void CuriosityLearner::StateFromJson(const nlohmann::json& state, const std::str
              progress});
       }
       measured_interests[p] = curiosity::Interest(
-          histories[p], config_.window, config_.strategies[static_cast<size_t>(s)].cost);
+          histories[p], config_.window, config_.strategies[static_cast<size_t>(s)].cost, config_.small_sample);
       total += histories[p].size();
     }
   if (steps < 0 || static_cast<size_t>(steps) != total)

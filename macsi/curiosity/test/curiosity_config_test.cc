@@ -39,6 +39,7 @@ selection: random
 c1: -2
 window: 6
 warmup_samples: 2
+small_sample: window
 greedy_share: 0.5
 proportional_share: 0.3
 uniform_share: 0.2
@@ -56,6 +57,7 @@ local_exploration: {share: 0.1, perturbation: 0.3, discrete_resample: 0.5}
   EXPECT_DOUBLE_EQ(c.c1, -2.0);
   EXPECT_EQ(c.window, 6);
   EXPECT_EQ(c.warmup_samples, 2);
+  EXPECT_EQ(c.small_sample, SmallSampleRule::kWindow);
   EXPECT_DOUBLE_EQ(c.greedy_share, 0.5);
   EXPECT_DOUBLE_EQ(c.proportional_share, 0.3);
   EXPECT_DOUBLE_EQ(c.uniform_share, 0.2);
@@ -91,6 +93,7 @@ TEST(CuriosityConfigTest, RejectsInvalidValues) {
   EXPECT_THROW(ReadConfig("window: 0\n"), Error);
   EXPECT_THROW(ReadConfig("window: four\n"), Error);
   EXPECT_THROW(ReadConfig("warmup_samples: -1\n"), Error);
+  EXPECT_THROW(ReadConfig("small_sample: shrink\n"), Error);
   EXPECT_THROW(ReadConfig("greedy_share: 0.9\n"), Error);  // shares no longer sum to 1
   EXPECT_THROW(ReadConfig("{greedy_share: 1.2, proportional_share: 0, uniform_share: -0.2}"), Error);
   EXPECT_THROW(ReadConfig("strategies: [{name: push, cost: 0}]\n"), Error);
@@ -111,6 +114,7 @@ TEST(CuriosityConfigTest, JsonHoldsTheResolvedConfig) {
   nlohmann::json j = ToJson(c);
   EXPECT_EQ(j["selection"], "sgim");
   EXPECT_EQ(j["window"], 4);
+  EXPECT_EQ(j["small_sample"], SmallSampleRuleName(c.small_sample));
   EXPECT_EQ(j["strategies"][2]["name"], "ask_human");
   EXPECT_EQ(j["strategies"][2]["cost"], 2.0);
   EXPECT_EQ(j["strategies"][0]["parameters"]["continuous"][0]["max"], 0.2);

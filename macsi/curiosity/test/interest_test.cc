@@ -69,6 +69,28 @@ TEST(InterestTest, SmallSampleEstimateNeverExceedsTheFullWindowOfAConstantSlope)
   EXPECT_DOUBLE_EQ(previous, WindowProgress(h, 6));
 }
 
+TEST(InterestTest, WindowSmallSampleRuleUsesTheWindowTheSamplesFill) {
+  const auto w = SmallSampleRule::kWindow;
+  EXPECT_DOUBLE_EQ(Interest(V{}, 4, 1.0, w), 0.0);
+  EXPECT_DOUBLE_EQ(Interest(V{1}, 4, 1.0, w), 0.0);
+  // N = 2: [1 1 3], delta' = 2: |(1 + 1) - (1 + 3)| / 2
+  EXPECT_DOUBLE_EQ(Interest(V{1, 3}, 4, 1.0, w), 1.0);
+  // N = 3: delta' = 2, |g1 - g3| / 2
+  EXPECT_DOUBLE_EQ(Interest(V{1, 3, 5}, 4, 1.0, w), 2.0);
+  // N = 4: delta' = 2 over the last three, |g2 - g4| / 2
+  EXPECT_DOUBLE_EQ(Interest(V{1, 3, 5, 7}, 4, 1.0, w), 2.0);
+  EXPECT_DOUBLE_EQ(Interest(V{100, 3, 5, 7}, 4, 1.0, w), 2.0);
+  // from N = delta + 1 both rules give the exact formula
+  EXPECT_DOUBLE_EQ(Interest(V{1, 3, 5, 7, 9}, 4, 1.0, w), 3.0);
+  EXPECT_DOUBLE_EQ(Interest(V{0, 1, 3, 5, 7, 9}, 4, 1.0, w), Interest(V{0, 1, 3, 5, 7, 9}, 4, 1.0));
+  // delta = 6, N = 6: delta' = 4 over the last five
+  EXPECT_DOUBLE_EQ(Interest(V{50, 1, 3, 5, 7, 9}, 6, 1.0, w), WindowProgress(V{1, 3, 5, 7, 9}, 4));
+  // the cost divides, and the rule's name
+  EXPECT_DOUBLE_EQ(Interest(V{1, 3}, 4, 2.0, w), 0.5);
+  EXPECT_STREQ(SmallSampleRuleName(w), "window");
+  EXPECT_STREQ(SmallSampleRuleName(SmallSampleRule::kPad), "pad");
+}
+
 TEST(InterestTest, RejectsBadInput) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(WindowProgress(V{1, 2, 3, 4}, 4), Error);  // N < delta + 1
