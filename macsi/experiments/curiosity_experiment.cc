@@ -53,6 +53,8 @@ void CuriosityExperimentConfig::Validate() const {
   if (strategy != "sgim" && strategy != "random")
     Fail("experiment config: strategy must be sgim or random, not '", strategy, "'");
   caregiver::ParseTeacherProfile(teacher);
+  if (competence_likelihood != "probability" && competence_likelihood != "cosine")
+    Fail("experiment config: competence_likelihood must be probability or cosine, not '", competence_likelihood, "'");
   if (objects.empty()) Fail("experiment config: no objects");
   if (steps < 1) Fail("experiment config: steps must be >= 1");
   if (eval_every < 1) Fail("experiment config: eval_every must be >= 1");
@@ -104,6 +106,7 @@ CuriosityExperimentConfig ReadCuriosityExperimentConfig(const YAML::Node& node, 
   r.Read("evaldb_seed", &c.evaldb_seed);
   r.Read("evaldb_images", &c.evaldb_images);
   r.Read("settle_s", &c.settle_s);
+  r.Read("competence_likelihood", &c.competence_likelihood);
   if (r.Has("curiosity")) {
     YamlReader sub = r.Child("curiosity");
     c.curiosity.Read(sub);
@@ -144,6 +147,7 @@ json ToJson(const CuriosityExperimentConfig& c) {
   j["evaldb_images"] = c.evaldb_images;
   j["settle_s"] = c.settle_s;
   j["reach_box"] = {c.reach_x_min, c.reach_x_max, c.reach_y_min, c.reach_y_max};
+  j["competence_likelihood"] = c.competence_likelihood;
   j["curiosity"] = curiosity::ToJson(c.curiosity);
   j["appearance"] = appearance::AppearanceConfigToYaml(c.appearance);
   return j;
@@ -155,11 +159,12 @@ namespace {
 
 const char* ActorOf(const std::string& strategy) { return strategy == "ask_human" ? "human" : "robot"; }
 
-std::vector<curiosity::RankedLabel> Ranked(const appearance::Recognition& rec) {
+std::vector<curiosity::RankedLabel> Ranked(const appearance::Recognition& rec, bool probability) {
   std::vector<curiosity::RankedLabel> out;
   if (rec.unknown) return out;
   for (size_t i = 0; i < rec.views.size() && i < 2; ++i)
-    out.push_back({rec.views[i].label, rec.views[i].likelihood, rec.views[i].label_views});
+    out.push_back({rec.views[i].label, probability ? rec.views[i].probability : rec.views[i].likelihood,
+                   rec.views[i].label_views});
   return out;
 }
 
@@ -168,6 +173,7 @@ json RecognitionJson(const appearance::Recognition& rec) {
   if (rec.unknown) return a;
   for (size_t i = 0; i < rec.views.size() && i < 3; ++i)
     a.push_back({{"label", rec.views[i].label}, {"likelihood", rec.views[i].likelihood},
+                 {"probability", rec.views[i].probability},
                  {"views", rec.views[i].label_views}, {"view", rec.views[i].view}});
   return a;
 }
@@ -367,7 +373,7 @@ json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const Cu
     double gamma = config.curiosity.c1;
     if (const ObjectCandidate* obj = post.single()) {
       const appearance::Recognition recognition = perception.Recognize(0);
-      const std::vector<curiosity::RankedLabel> ranked = Ranked(recognition);
+      const std::vector<curiosity::RankedLabel> ranked = Ranked(recognition, config.competence_likelihood == "probability");
       const curiosity::CompetenceResult c = curiosity::Competence(ranked, label, config.curiosity.c1);
       gamma = c.value;
       rec["recognition"] = RecognitionJson(recognition);

@@ -50,6 +50,15 @@ struct CuriosityExperimentConfig {
   /// brought back by the caregiver before the robot acts on it.
   double reach_x_min = 0.22, reach_x_max = 0.48, reach_y_min = -0.24, reach_y_max = 0.24;
   curiosity::CuriosityConfig curiosity;  ///< selection follows `strategy`
+  /// Which number of the recogniser's ranked views is p in the competence γ = n1·p1 + c1:
+  /// "probability" (the view's share of the evidence, appearance::ViewMatch::probability) or
+  /// "cosine" (its raw TF-IDF likelihood). With the cosine, γ scales with how many keypoints an
+  /// object carries (p1 of a well-recognised cube ~0.03-0.08, of the sphere ~0.3-0.5), so the
+  /// sphere, learnt from one view, looked as interesting as the cubes; with the probability a
+  /// confidently recognised view gives p1 near 1 whatever the object, γ grows with the label's
+  /// views n1, and an object whose images keep needing new views (the cubes) progresses most.
+  /// Chosen on seeds 1001-1003 (docs/results/experiment_iiib.md).
+  std::string competence_likelihood = "probability";
   /// The appearance module's defaults but for recognition.new_view_likelihood, 0.07 instead of
   /// 0.25 (chosen on seeds >= 1000): another image of a toy on a side the robot has seen matches
   /// that view at about 0.08-0.15, so that at 0.25 nearly every image started a view of its own

@@ -8,6 +8,7 @@
 
 #include "macsi/caregiver/evaluation_database.h"
 #include "macsi/common/file_io.h"
+#include "macsi/curiosity/competence.h"
 #include "macsi/experiments/evaluation/evaluation_set.h"
 
 namespace macsi::experiments {
@@ -62,6 +63,14 @@ class CuriosityExperimentTest : public ::testing::Test {
 
 fs::path* CuriosityExperimentTest::root_ = nullptr;
 
+TEST(CuriosityExperimentConfigTest, CompetenceLikelihoodIsProbabilityOrCosine) {
+  EXPECT_EQ(CuriosityExperimentConfig{}.competence_likelihood, "probability");
+  const CuriosityExperimentConfig c = ReadCuriosityExperimentConfigText("competence_likelihood: cosine\n", "test");
+  EXPECT_EQ(c.competence_likelihood, "cosine");
+  EXPECT_EQ(ToJson(c)["competence_likelihood"], "cosine");
+  EXPECT_THROW(ReadCuriosityExperimentConfigText("competence_likelihood: votes\n", "test").Validate(), Error);
+}
+
 // The experiment's own new-view likelihood survives an appearance map that does not set it, and
 // a map that sets it wins.
 TEST(CuriosityExperimentConfigTest, AppearanceMapStartsFromTheExperimentsDefaults) {
@@ -85,6 +94,18 @@ TEST_F(CuriosityExperimentTest, SameSeedSameResultsAndCompetencesVary) {
   std::set<double> competences;
   for (const auto& s : a["steps"]) competences.insert(s["competence"].get<double>());
   EXPECT_GT(competences.size(), 1u) << "competence is constant over the steps";
+  // the competence is Appendix A's over the logged ranked views, p = each view's probability
+  // (the default competence_likelihood)
+  for (const auto& s : a["steps"]) {
+    if (!s.contains("recognition")) continue;
+    std::vector<curiosity::RankedLabel> ranked;
+    for (size_t i = 0; i < s["recognition"].size() && i < 2; ++i) {
+      const json& v = s["recognition"][i];
+      ranked.push_back({v["label"].get<std::string>(), v["probability"].get<double>(), v["views"].get<int>()});
+    }
+    EXPECT_DOUBLE_EQ(s["competence"].get<double>(), curiosity::Competence(ranked, s["object"].get<std::string>(), -1.0).value)
+        << s.dump();
+  }
   EXPECT_EQ(a["evaluations"].size(), 3u);  // before the first step, after 2 and 4
   EXPECT_TRUE(fs::exists(*root_ / "a" / "timeline.csv"));
   EXPECT_TRUE(fs::exists(*root_ / "a" / "report.md"));
