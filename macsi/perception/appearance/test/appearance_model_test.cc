@@ -38,6 +38,21 @@ fs::path TempDir(const std::string& name) {
   return d;
 }
 
+TEST(AppearanceModelTest, ViewProbabilitiesSumToOneWhenEveryCandidateIsRanked) {
+  std::vector<SyntheticObject> objects;
+  const AppearanceModel m = Trained(2, &objects);  // 4 views at most, fewer than max_results
+  for (int i = 0; i < 2; ++i) {
+    const Recognition r = m.Recognize(In(WarpObject(objects[i], 8, 1.0, {2.f, 1.f}, 4, 11 + i)));
+    ASSERT_FALSE(r.views.empty());
+    ASSERT_LT(static_cast<int>(r.views.size()), m.config().recognition.max_results);
+    double sum = 0.0;
+    for (const ViewMatch& v : r.views) sum += v.probability;
+    EXPECT_NEAR(sum, 1.0, 1e-9);
+    // the best view's share exceeds its cosine when the others match little
+    EXPECT_GT(r.views[0].probability, r.views[0].likelihood);
+  }
+}
+
 TEST(AppearanceModelTest, RecognisesNewViewsOfLearnedObjects) {
   std::vector<SyntheticObject> objects;
   const AppearanceModel m = Trained(6, &objects);
@@ -66,7 +81,6 @@ TEST(AppearanceModelTest, RecognisesNewViewsOfLearnedObjects) {
         EXPECT_NEAR(x.probability * r.views[0].likelihood, x.likelihood * r.views[0].probability, 1e-12);
       }
       EXPECT_LE(probability_sum, 1.0 + 1e-9);
-      EXPECT_GE(r.views[0].probability, r.views[0].likelihood);
       // entities: ranked, each at least as likely as its best view, at most 1
       for (size_t j = 0; j < r.entities.size(); ++j) {
         const EntityMatch& e = r.entities[j];
