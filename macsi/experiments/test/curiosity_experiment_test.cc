@@ -96,8 +96,10 @@ TEST_F(CuriosityExperimentTest, SameSeedSameResultsAndCompetencesVary) {
   EXPECT_GT(competences.size(), 1u) << "competence is constant over the steps";
   // the competence is Appendix A's over the logged ranked views, p = each view's probability
   // (the default competence_likelihood)
+  int recognised = 0;
   for (const auto& s : a["steps"]) {
-    if (!s.contains("recognition")) continue;
+    if (!s.contains("recognition") || s["recognition"].empty()) continue;
+    ++recognised;
     std::vector<curiosity::RankedLabel> ranked;
     for (size_t i = 0; i < s["recognition"].size() && i < 2; ++i) {
       const json& v = s["recognition"][i];
@@ -106,6 +108,7 @@ TEST_F(CuriosityExperimentTest, SameSeedSameResultsAndCompetencesVary) {
     EXPECT_DOUBLE_EQ(s["competence"].get<double>(), curiosity::Competence(ranked, s["object"].get<std::string>(), -1.0).value)
         << s.dump();
   }
+  EXPECT_GT(recognised, 0) << "no step recognised anything at post";
   EXPECT_EQ(a["evaluations"].size(), 3u);  // before the first step, after 2 and 4
   EXPECT_TRUE(fs::exists(*root_ / "a" / "timeline.csv"));
   EXPECT_TRUE(fs::exists(*root_ / "a" / "report.md"));
