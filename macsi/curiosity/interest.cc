@@ -35,10 +35,6 @@ double WindowProgress(std::span<const double> history, int window) {
 
 const char* SmallSampleRuleName(SmallSampleRule rule) { return rule == SmallSampleRule::kWindow ? "window" : "pad"; }
 
-double Interest(std::span<const double> history, int window, double cost) {
-  return Interest(history, window, cost, SmallSampleRule::kPad);
-}
-
 double Interest(std::span<const double> history, int window, double cost, SmallSampleRule rule) {
   CheckWindow(window);
   if (!(cost > 0.0) || !std::isfinite(cost))

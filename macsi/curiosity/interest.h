@@ -20,22 +20,11 @@ double WindowProgress(std::span<const double> history, int window);
 /// UnmeasuredInterest rule instead of Interest().
 inline constexpr int kMinMeasuredSamples = 2;
 
-/// interest(b, sigma) = WindowProgress(R(b, sigma), d) / kappa(sigma), with the small-sample rule
-/// for a history shorter than d + 1:
-/// - N < 2: 0 (nothing measurable; see kMinMeasuredSamples);
-/// - 2 <= N <= d: the history is extended backwards with its first value gamma_1 to d + 1 entries
-///   (the pair is taken to have been at its first measured competence before it was tried: no
-///   progress is assumed that was not observed) and the same formula with the same d is applied.
-///   The result is the progress over the available samples, shrunk in proportion to the missing
-///   ones, on the same scale as a full window; it equals the exact formula from N = d + 1 on.
-/// Requires cost > 0 and finite competences.
-double Interest(std::span<const double> history, int window, double cost);
-
 /// How Interest() reads a history of 2 <= N <= delta competences (from N = delta + 1 on both give
 /// the exact formula).
 enum class SmallSampleRule {
-  /// extend the history backwards with gamma_1 to delta + 1 entries, same delta (Interest() above):
-  /// the progress shrunk in proportion to the missing samples
+  /// extend the history backwards with gamma_1 to delta + 1 entries, same delta: the progress
+  /// shrunk in proportion to the missing samples
   kPad,
   /// the same formula over the window the samples fill: delta' = the largest even number <= N - 1
   /// (2 for N = 2, the history then extended by gamma_1 once), so a pair is not ranked below a
@@ -47,7 +36,17 @@ enum class SmallSampleRule {
 /// "pad" or "window".
 const char* SmallSampleRuleName(SmallSampleRule rule);
 
-/// Interest() with the given small-sample rule.
-double Interest(std::span<const double> history, int window, double cost, SmallSampleRule rule);
+/// interest(b, sigma) = WindowProgress(R(b, sigma), d) / kappa(sigma), with the small-sample rule
+/// for a history shorter than d + 1:
+/// - N < 2: 0 (nothing measurable; see kMinMeasuredSamples);
+/// - 2 <= N <= d, kPad: the history is extended backwards with its first value gamma_1 to d + 1
+///   entries (the pair is taken to have been at its first measured competence before it was
+///   tried: no progress is assumed that was not observed) and the same formula with the same d is
+///   applied. The result is the progress over the available samples, shrunk in proportion to the
+///   missing ones, on the same scale as a full window; it equals the exact formula from N = d + 1
+///   on. kWindow: see SmallSampleRule.
+/// Requires cost > 0 and finite competences.
+double Interest(std::span<const double> history, int window, double cost,
+                SmallSampleRule rule = SmallSampleRule::kPad);
 
 }  // namespace macsi::curiosity
