@@ -89,13 +89,20 @@ chains:
     steps:
       - {chain: lift_hand}
   - name: throw
-    doc: take, lift, release over the table where the object was, withdraw
-    params: {drop_height: 0.15}
+    doc: >-
+      take, lift, move the hand `release_forward` away from the body while turning it about its
+      closing axis by `release_tilt` (the object turns with it, so it lands on another side),
+      release over the table, withdraw
+    params:
+      drop_height: 0.15     # m the hand rises above the grasp point
+      release_tilt: 0       # rad the hand turns about its closing axis before letting go
+      release_forward: 0    # m the hand moves along the robot's x before letting go
     steps:
       - {do: speak, text: "Now I throw the {label}"}
       - {do: look, at: target}
       - {chain: pick}
       - {chain: lift_hand, with: {height: drop_height}}
+      - {do: reach, at: "hand + vec(release_forward, 0, 0)", yaw: yaw, tilt: release_tilt, duration: 0.5, best_effort: "yes"}
       - {do: release, duration: 0.15}
       - {do: wait, duration: 0.3}
       - {chain: withdraw_open}

@@ -42,6 +42,7 @@ std::vector<curiosity::StrategySpec> CuriosityExperimentConfig::DefaultStrategie
       spec.parameters.continuous.push_back({"stroke", 0.04, 0.12});
     } else if (spec.name == "take_lift_throw") {
       spec.parameters.continuous.push_back({"drop_height", 0.06, 0.2});
+      spec.parameters.continuous.push_back({"release_tilt", 0.0, 1.4});
     } else if (spec.name == "ask_human") {
       spec.parameters.discrete.push_back({"request", {"show", "manipulate"}});
     }
@@ -158,6 +159,11 @@ json ToJson(const CuriosityExperimentConfig& c) {
 namespace {
 
 const char* ActorOf(const std::string& strategy) { return strategy == "ask_human" ? "human" : "robot"; }
+
+// m the hand moves away from the body while it turns before letting go of a throw: a tilted
+// object is let go of clear of the robot's torso, which it would otherwise hide in the image
+// when it lands near the robot on a tall side (the cubes on end).
+constexpr double kThrowReleaseForward = 0.06;
 
 std::vector<curiosity::RankedLabel> Ranked(const appearance::Recognition& rec, bool probability) {
   std::vector<curiosity::RankedLabel> out;
@@ -358,6 +364,8 @@ json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const Cu
       } else {
         req.type = "throw";
         req.params["drop_height"] = choice.parameters.Continuous("drop_height");
+        req.params["release_tilt"] = choice.parameters.Continuous("release_tilt");
+        req.params["release_forward"] = kThrowReleaseForward;
       }
       act = robot.Execute(req);
       act["request"] = action::ToJson(req);

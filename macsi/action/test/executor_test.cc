@@ -1,5 +1,6 @@
 // The action executor on the simulated humanoid: the paper's actions, reflexes and chains as
 // data. Ground truth is read only to check the results.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -186,6 +187,39 @@ TEST(ExecutorTest, ThrowLeavesTheObjectOnTheTable) {
   }
   EXPECT_GE(on_table, 45) << "objects on the table after a throw: " << on_table << "/" << n;
   EXPECT_GE(thrown, 35) << "throws completed (grasp held, released): " << thrown << "/" << n;
+}
+
+// The side an object rests on, as the direction of the table's normal in the object's frame.
+Vec3 UpInObject(const sim::World& world, const std::string& id) {
+  return sim::ground_truth::ObjectStateOf(world, id).pose.linear().transpose() * Vec3::UnitZ();
+}
+
+TEST(ExecutorTest, ThrowWithAReleaseTiltLandsTheObjectOnAnotherSide) {
+  // the same throws of the cubes and the box with the hand turned before letting go and
+  // without: the tilt turns the held object, which then rests on another side (the car, its
+  // weight low between its wheels, rights itself, so it is not among them)
+  const int n = 10;
+  int changed[2] = {0, 0}, thrown[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    for (int seed = 0; seed < n; ++seed) {
+      Rng rng = Rng::Stream(seed, "tilt_test");
+      const std::string id = seed % 2 == 0 ? "cubes" : "green_box";
+      Rig rig(OneObject(id, rng.Uniform(0.30, 0.40), rng.Uniform(-0.15, 0.15), rng.Uniform(-0.6, 0.6), seed));
+      rig.world->StepFor(0.5);
+      const Vec3 up_before = UpInObject(*rig.world, id);
+      ActionRequest r = Request("throw", rig.Target(id));
+      r.params["release_tilt"] = k == 0 ? 0.0 : 1.3;
+      const ActionOutcome o = rig.executor->Execute(r);
+      rig.world->StepFor(2.0);
+      if (!(o.success && o.grasp.holding)) continue;
+      ++thrown[k];
+      const double turned = std::acos(std::clamp(up_before.dot(UpInObject(*rig.world, id)), -1.0, 1.0));
+      changed[k] += turned > 0.8;
+    }
+  }
+  EXPECT_GE(thrown[1], n / 2);
+  EXPECT_LE(changed[0], thrown[0] / 4) << "throws without a tilt that changed the side";
+  EXPECT_GE(changed[1], 3 * thrown[1] / 4) << "throws with a tilt that changed the side";
 }
 
 TEST(ExecutorTest, UnreachableTargetSaysSoInBoundedTime) {
