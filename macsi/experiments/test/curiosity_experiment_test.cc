@@ -71,6 +71,28 @@ TEST(CuriosityExperimentConfigTest, CompetenceLikelihoodIsProbabilityOrCosine) {
   EXPECT_THROW(ReadCuriosityExperimentConfigText("competence_likelihood: votes\n", "test").Validate(), Error);
 }
 
+// A strategies list without a parameter the loop reads is refused when the config is read, not
+// at the first step that chooses the strategy.
+TEST(CuriosityExperimentConfigTest, StrategiesMustCarryTheParametersTheLoopReads) {
+  const std::string head =
+      "curiosity:\n  strategies:\n"
+      "    - {name: push, cost: 1, parameters: {continuous: [{name: stroke, min: 0.04, max: 0.12}], "
+      "discrete: [{name: side, values: [left, right]}]}}\n"
+      "    - {name: ask_human, cost: 2, parameters: {discrete: [{name: request, values: [show]}]}}\n";
+  const std::string with_tilt =
+      "    - {name: take_lift_throw, cost: 1.5, parameters: {continuous: [{name: drop_height, min: 0.06, max: 0.2}, "
+      "{name: release_tilt, min: 0, max: 1.4}]}}\n";
+  const std::string without_tilt =
+      "    - {name: take_lift_throw, cost: 1.5, parameters: {continuous: [{name: drop_height, min: 0.06, max: 0.2}]}}\n";
+  EXPECT_NO_THROW(ReadCuriosityExperimentConfigText(head + with_tilt, "test").Validate());
+  try {
+    ReadCuriosityExperimentConfigText(head + without_tilt, "test").Validate();
+    ADD_FAILURE() << "a throw without release_tilt was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'take_lift_throw' needs a parameter 'release_tilt'"), std::string::npos) << e.what();
+  }
+}
+
 // The experiment's own new-view likelihood survives an appearance map that does not set it, and
 // a map that sets it wins.
 TEST(CuriosityExperimentConfigTest, AppearanceMapStartsFromTheExperimentsDefaults) {
