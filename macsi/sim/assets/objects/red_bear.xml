@@ -1,5 +1,7 @@
 <!-- red bear: a sitting plush bear; soft, high friction, heavy bottom; does not roll and rarely
-     changes its pose when pushed. -->
+     changes its pose when pushed. It sits on a flat seat (the squashed plush under it): on the
+     ellipsoid's lowest point and its legs alone it rocked, and a push toppled it in about a
+     third of the pushes (experiment III-A, seed 1: 9 of 30, against 1 of 30 on the seat). -->
 <mujoco model="red_bear">
   <asset>
     <material name="red_bear_plush" rgba="0.75 0.12 0.12 1" specular="0.02"/>
@@ -9,6 +11,7 @@
   <body name="red_bear" childclass="object">
     <inertial pos="0.018 0 0.045" mass="0.25" diaginertia="0.0005 0.0005 0.0004"/>
     <geom name="red_bear_body" type="ellipsoid" pos="0 0 0.058" size="0.045 0.05 0.058" material="red_bear_plush" friction="1.0 0.02 0.003"/>
+    <geom name="red_bear_seat" type="cylinder" pos="0.01 0 0.008" size="0.042 0.008" material="red_bear_plush" friction="1.0 0.02 0.003"/>
     <geom name="red_bear_head" type="sphere" pos="0.005 0 0.145" size="0.042" material="red_bear_plush" friction="1.0 0.02 0.003"/>
     <geom name="red_bear_muzzle" type="sphere" pos="0.04 0 0.138" size="0.016" material="red_bear_muzzle"/>
     <geom name="red_bear_ear_l" type="sphere" pos="0 0.032 0.18" size="0.015" material="red_bear_plush"/>
