@@ -80,6 +80,14 @@ void ParameterSpace::Read(YamlReader& reader) {
   Validate(reader.context());
 }
 
+bool ParameterSpace::Has(const std::string& name) const {
+  for (const ContinuousParameter& p : continuous)
+    if (p.name == name) return true;
+  for (const DiscreteParameter& p : discrete)
+    if (p.name == name) return true;
+  return false;
+}
+
 double ParameterSample::Continuous(const std::string& name) const {
   auto it = continuous.find(name);
   if (it == continuous.end()) Fail("parameter sample has no continuous parameter '", name, "'");

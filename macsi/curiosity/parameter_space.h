@@ -43,6 +43,8 @@ struct ParameterSpace {
   std::vector<DiscreteParameter> discrete;
 
   bool empty() const { return continuous.empty() && discrete.empty(); }
+  /// Whether a continuous or discrete parameter of that name is in the space.
+  bool Has(const std::string& name) const;
   /// Throws macsi::Error (prefixed by `context`) on an empty or repeated name, a range that is
   /// not finite or has min > max, or a discrete parameter without values.
   void Validate(const std::string& context) const;

@@ -61,21 +61,19 @@ void CuriosityExperimentConfig::Validate() const {
   if (eval_every < 1) Fail("experiment config: eval_every must be >= 1");
   if (evaldb_images < static_cast<int>(objects.size()))
     Fail("experiment config: evaldb_images must be at least the number of objects");
-  // the parameters the loop reads from each strategy's samples (a missing one would only fail
-  // at the first step that chose the strategy)
-  const std::vector<std::pair<std::string, std::vector<std::string>>> needs = {
-      {"push", {"side", "stroke"}}, {"take_lift_throw", {"drop_height", "release_tilt"}}, {"ask_human", {"request"}}};
-  for (const auto& [name, params] : needs) {
+  // every parameter of the default spaces is one the loop reads from the strategy's samples; a
+  // missing one would only fail at the first step that chose the strategy
+  for (const curiosity::StrategySpec& needed : DefaultStrategies()) {
     const curiosity::StrategySpec* spec = nullptr;
-    for (const auto& s : curiosity.strategies)
-      if (s.name == name) spec = &s;
-    if (!spec) Fail("experiment config: curiosity strategies must include '", name, "'");
-    for (const std::string& p : params) {
-      bool found = false;
-      for (const auto& c : spec->parameters.continuous) found = found || c.name == p;
-      for (const auto& d : spec->parameters.discrete) found = found || d.name == p;
-      if (!found) Fail("experiment config: curiosity strategy '", name, "' needs a parameter '", p, "' in its parameter space");
-    }
+    for (const curiosity::StrategySpec& s : curiosity.strategies)
+      if (s.name == needed.name) spec = &s;
+    if (!spec) Fail("experiment config: curiosity strategies must include '", needed.name, "'");
+    std::vector<std::string> names;
+    for (const auto& c : needed.parameters.continuous) names.push_back(c.name);
+    for (const auto& d : needed.parameters.discrete) names.push_back(d.name);
+    for (const std::string& p : names)
+      if (!spec->parameters.Has(p))
+        Fail("experiment config: curiosity strategy '", needed.name, "' needs a parameter '", p, "' in its parameter space");
   }
   curiosity.Validate("experiment config: curiosity");
   caregiver.Validate();

@@ -217,6 +217,7 @@ TEST(ExecutorTest, ThrowWithAReleaseTiltLandsTheObjectOnAnotherSide) {
       changed[k] += turned > 0.8;
     }
   }
+  EXPECT_GE(thrown[0], n / 2);
   EXPECT_GE(thrown[1], n / 2);
   EXPECT_LE(changed[0], thrown[0] / 4) << "throws without a tilt that changed the side";
   EXPECT_GE(changed[1], 3 * thrown[1] / 4) << "throws with a tilt that changed the side";

@@ -75,6 +75,14 @@ TEST(ParameterSpaceTest, SampleAccessorsRejectUnknownNames) {
   EXPECT_THROW(s.Discrete("stroke"), Error);
 }
 
+TEST(ParameterSpaceTest, HasFindsContinuousAndDiscreteNames) {
+  const ParameterSpace s = PushSpace();
+  EXPECT_TRUE(s.Has("stroke"));
+  EXPECT_TRUE(s.Has("side"));
+  EXPECT_FALSE(s.Has("height"));
+  EXPECT_FALSE(ParameterSpace{}.Has("stroke"));
+}
+
 TEST(ParameterSpaceTest, NearSamplesStayInRangeAndCloseToTheCentre) {
   const ParameterSpace space = PushSpace();
   ParameterSample centre;
