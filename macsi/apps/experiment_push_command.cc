@@ -54,14 +54,14 @@ void AddExperimentPushCommand(CLI::App& experiment) {
     }
     if (trials->count() > 0) config.trials = opt->trials;
     if (seed->count() > 0 || opt->config.empty()) config.seed = opt->seed;
-    const experiments::TrueCentroidProbe probe = experiments::TrueVisibleCentroid;
+    const experiments::TruthProbe probe = experiments::TrueLookOf;
     if (opt->worker) {
       for (const std::string& id : config.objects) experiments::RunPushWorker(config, id, opt->out, probe, opt->save_frames);
       return;
     }
     experiments::PushRunOptions options;
     options.out = opt->out;
-    options.true_centroid = probe;
+    options.truth = probe;
     options.resume = opt->resume;
     options.progress = !opt->quiet;
     options.plots = !opt->no_plots;

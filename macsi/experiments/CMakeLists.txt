@@ -43,7 +43,7 @@ macsi_cc_test(
 # against ground truth); its validation against the segmentation render joins the evaluation.
 target_sources(macsi_experiments_loop PRIVATE push_experiment.h push_experiment.cc push_statistics.h push_statistics.cc)
 target_sources(macsi_experiments_evaluation PRIVATE evaluation/push_validation.h evaluation/push_validation.cc)
-target_link_libraries(macsi_experiments_evaluation PUBLIC macsi::sim_ground_truth)
+target_link_libraries(macsi_experiments_evaluation PUBLIC macsi::sim_ground_truth macsi::experiments_loop)
 
 macsi_cc_test(
   NAME push_statistics_test

@@ -253,7 +253,7 @@ StillScene ObserveScene(const RgbdFrame& frame, const Proprioception& propriocep
 struct Look {
   RgbdFrame frame;
   StillScene scene;
-  std::optional<Vec3> true_centroid;
+  std::optional<TrueObjectLook> truth;  // validation only
 };
 
 json CandidateJson(const ObjectCandidate& o) {
@@ -285,7 +285,7 @@ json ObjectFileJson(const PushExperimentConfig& config, const std::string& id, c
 }  // namespace
 
 json RunPushObject(const PushExperimentConfig& config, const std::string& id, const fs::path& dir,
-                   const TrueCentroidProbe& true_centroid, bool resume,
+                   const TruthProbe& truth, bool resume,
                    const std::function<void(int done)>& on_trial, bool save_frames) {
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start = CpuSeconds();
@@ -357,7 +357,7 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
       l.frame = world->Render(sim::kOverheadCamera);
       const Proprioception p = body.Sense();
       l.scene = ObserveScene(l.frame, p, home_hands, config.still);
-      if (true_centroid) l.true_centroid = true_centroid(*world, l.frame, id);
+      if (truth) l.truth = truth(*world, l.frame, id);
       return l;
     };
 
@@ -399,7 +399,7 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
       // view when it reaches the model's new-view likelihood, else a new view)
       const appearance::LearnOutcome pre_view = model.Learn(AppearanceInputOf(pre.frame, *before), id);
       rec["pre"]["view"] = ViewJson(pre_view);
-      if (pre.true_centroid) rec["pre"]["true_centroid"] = VecJson(*pre.true_centroid);
+      if (pre.truth && pre.truth->visible_centroid) rec["pre"]["true_centroid"] = VecJson(*pre.truth->visible_centroid);
 
       // the push: the right hand starts beside the object's perceived right edge
       action::ActionRequest req;
@@ -424,7 +424,12 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
       const Look post = look();
       save("post", post);
       const ObjectCandidate* after = post.scene.single() ? post.scene.single() : post.scene.largest();
-      if (post.true_centroid) rec["post_true_centroid"] = VecJson(*post.true_centroid);
+      if (post.truth && post.truth->visible_centroid) rec["post_true_centroid"] = VecJson(*post.truth->visible_centroid);
+      if (pre.truth && post.truth) {
+        const RotationChange r = RotationBetween(pre.truth->pose.linear(), post.truth->pose.linear());
+        rec["true_rotation_deg"] = r.angle_deg;
+        rec["true_tilt_deg"] = r.tilt_deg;
+      }
       if (!after) {
         rec["note"] = "no object seen at post";
       } else {
@@ -440,12 +445,12 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
         rec["post"]["view"] = ViewJson(post_view);
         rec["post"]["main_view"] = known ? json(post_main) : json(nullptr);
         rec["post"]["main_view_likelihood"] = known ? recognised.views[0].likelihood : 0.0;
-        if (post.true_centroid) rec["post"]["true_centroid"] = VecJson(*post.true_centroid);
+        if (post.truth && post.truth->visible_centroid) rec["post"]["true_centroid"] = VecJson(*post.truth->visible_centroid);
         const Vec3 d = after->centroid_robot - before->centroid_robot;
         rec["displacement"] = VecJson(d);
         rec["view_changed"] = !known || post_main != pre_view.view;
-        if (pre.true_centroid && post.true_centroid)
-          rec["true_displacement"] = VecJson(*post.true_centroid - *pre.true_centroid);
+        if (pre.truth && post.truth && pre.truth->visible_centroid && post.truth->visible_centroid)
+          rec["true_displacement"] = VecJson(*post.truth->visible_centroid - *pre.truth->visible_centroid);
         measured = pre_view.learned && post_view.learned;
         if (!measured) rec["note"] = "no appearance features at pre or post";
       }
@@ -487,6 +492,10 @@ std::vector<PushMeasure> Measures(const json& trials) {
       m.displacement = JsonVec(t.at("displacement"));
       m.view_changed = t.at("view_changed").get<bool>();
       if (t.contains("true_displacement")) m.true_displacement = JsonVec(t.at("true_displacement"));
+      if (t.contains("true_rotation_deg")) {
+        m.true_rotation_deg = t.at("true_rotation_deg").get<double>();
+        m.true_tilt_deg = t.at("true_tilt_deg").get<double>();
+      }
     }
     out.push_back(m);
   }
@@ -524,6 +533,9 @@ json SummariseObjectTrials(const json& trials, const RollingThresholds& threshol
                                     {"y", s.perceived_vs_true_error.y()},
                                     {"z", s.perceived_vs_true_error.z()},
                                     {"n", s.validated}};
+  // what the object truly did, to read the view changes against (validation only)
+  j["true_rotation"] = {{"median_deg", s.true_rotation_median_deg}, {"turn_rate", s.true_turn_rate},
+                        {"side_change_rate", s.true_side_change_rate}};
   // per resting side the caregiver chose (how the rolling depends on it)
   std::map<std::string, json> by_side;
   for (const json& t : trials) by_side[t.value("side", "")].push_back(t);
@@ -640,7 +652,8 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
   // trials.csv: one row per push, the perceived measurements and, for validation, the true ones
   std::ostringstream tc;
   tc << "object,trial,side,measured,pre_x,pre_y,pre_z,post_x,post_y,post_z,dx,dy,dz,pre_view,post_view,"
-        "view_changed,new_view,n_views,push_contact,push_reflex,true_dx,true_dy,true_dz,note\n";
+        "view_changed,new_view,n_views,push_contact,push_reflex,true_dx,true_dy,true_dz,true_rotation_deg,"
+        "true_tilt_deg,note\n";
   for (const json& t : all_trials) {
     auto v3 = [&](const json& p, const char* key) {
       std::string s;
@@ -655,7 +668,9 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
        << (t.contains("view_changed") ? (t["view_changed"].get<bool>() ? "1" : "0") : "") << ","
        << (post.contains("view") ? (post["view"]["new_view"].get<bool>() ? "1" : "0") : "") << "," << t["n_views"]
        << "," << (t.contains("push") ? (t["push"]["contact"].get<bool>() ? "1" : "0") : "") << ","
-       << (t.contains("push") ? t["push"]["reflex"].get<std::string>() : "") << v3(t, "true_displacement") << ",\""
+       << (t.contains("push") ? t["push"]["reflex"].get<std::string>() : "") << v3(t, "true_displacement") << ","
+       << (t.contains("true_rotation_deg") ? std::to_string(t["true_rotation_deg"].get<double>()) : "") << ","
+       << (t.contains("true_tilt_deg") ? std::to_string(t["true_tilt_deg"].get<double>()) : "") << ",\""
        << t.value("note", "") << "\"\n";
   }
   WriteFileAtomic(dir / "trials.csv", tc.str());
@@ -735,14 +750,14 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
 // ---- the study ----
 
 void RunPushWorker(const PushExperimentConfig& config, const std::string& id, const fs::path& out,
-                   const TrueCentroidProbe& true_centroid, bool save_frames) {
+                   const TruthProbe& truth, bool save_frames) {
   const fs::path study_file = out / "study.json";
   if (!fs::exists(study_file)) Fail("push worker: ", study_file.string(), " is missing (start the study without --worker)");
   json mine = ToJson(config), theirs = json::parse(ReadFile(study_file)).at("config");
   mine.erase("objects");
   theirs.erase("objects");
   if (mine != theirs) Fail("push worker: the configuration differs from the study's (", study_file.string(), ")");
-  RunPushObject(config, id, out / "objects" / id, true_centroid, true, {}, save_frames);
+  RunPushObject(config, id, out / "objects" / id, truth, true, {}, save_frames);
 }
 
 json RunPushExperiment(const PushExperimentConfig& config_in, const PushRunOptions& options) {
@@ -802,7 +817,7 @@ json RunPushExperiment(const PushExperimentConfig& config_in, const PushRunOptio
   if (jobs == 1 || todo.size() <= 1) {
     for (const auto& id : todo) {
       const int others = done_all() - done_of(id);
-      RunPushObject(config, id, object_dir(id), options.true_centroid, true, [&](int done) {
+      RunPushObject(config, id, object_dir(id), options.truth, true, [&](int done) {
         progress.Update(others + done, id);
         save_study();
       }, options.save_frames);

@@ -96,17 +96,20 @@ struct PushExperimentConfig {
 PushExperimentConfig ReadPushExperimentConfig(const std::filesystem::path& path);
 nlohmann::json ToJson(const PushExperimentConfig& config);
 
-/// For validation only: the true visible-surface centroid (robot frame, m) of object `id` in a
-/// frame just rendered from the world's current state, or nullopt when none of it is visible.
-/// Supplied by the composition root from the evaluation code (it reads simulator ground truth);
-/// the loop only records what it returns.
-using TrueCentroidProbe =
-    std::function<std::optional<Vec3>(const sim::World& world, const RgbdFrame& frame, const std::string& id)>;
+/// For validation only: what the simulator knows of object `id` when a frame has just been
+/// rendered from the world's current state. Supplied by the composition root from the evaluation
+/// code (it reads simulator ground truth); the loop only records it beside its perceived values.
+struct TrueObjectLook {
+  /// The true visible-surface centroid (robot frame, m); nullopt when none of the object is visible.
+  std::optional<Vec3> visible_centroid;
+  Pose pose = Pose::Identity();  ///< the object's root body frame in the robot frame
+};
+using TruthProbe = std::function<TrueObjectLook(const sim::World& world, const RgbdFrame& frame, const std::string& id)>;
 
 struct PushRunOptions {
   /// Run folder: result.json, trials.csv, report.md, figures, objects/<id>/ (one run per object).
   std::filesystem::path out;
-  TrueCentroidProbe true_centroid;  ///< optional
+  TruthProbe truth;  ///< optional
   bool resume = false;    ///< continue the study in `out`, keeping finished trials
   bool progress = true;   ///< progress bar on stderr
   bool plots = true;      ///< write the PNG figures at the end
@@ -123,14 +126,14 @@ struct PushRunOptions {
 /// run folder dir (trials.json and the resumable state); on_trial (optional) is called with the
 /// number of trials done after each one. Returns the trials. Throws macsi::Error on bad input.
 nlohmann::json RunPushObject(const PushExperimentConfig& config, const std::string& id,
-                             const std::filesystem::path& dir, const TrueCentroidProbe& true_centroid,
+                             const std::filesystem::path& dir, const TruthProbe& truth,
                              bool resume, const std::function<void(int done)>& on_trial = {},
                              bool save_frames = false);
 
 /// A worker process's share of a study started by RunPushExperiment: runs (or resumes) object id
 /// into out/objects/<id>, after checking that config is the study's (out/study.json).
 void RunPushWorker(const PushExperimentConfig& config, const std::string& id, const std::filesystem::path& out,
-                   const TrueCentroidProbe& true_centroid, bool save_frames = false);
+                   const TruthProbe& truth, bool save_frames = false);
 
 /// Runs (or resumes) the study: every object, in worker processes when options.jobs != 1, then
 /// the aggregate (result.json, trials.csv, report.md, figures). Returns result.json's content.

@@ -44,8 +44,8 @@ Quartiles QuartilesOf(std::vector<double> v) {
 PushSummary SummarisePushes(const std::vector<PushMeasure>& pushes, const RollingThresholds& thresholds) {
   PushSummary s;
   s.trials = static_cast<int>(pushes.size());
-  std::vector<double> dx, dy, dz, ex, ey, ez;
-  int changed = 0, toppled = 0;
+  std::vector<double> dx, dy, dz, ex, ey, ez, rotation;
+  int changed = 0, toppled = 0, turned = 0, side_changed = 0;
   for (const PushMeasure& p : pushes) {
     if (!p.measured) continue;
     ++s.measured;
@@ -60,6 +60,11 @@ PushSummary SummarisePushes(const std::vector<PushMeasure>& pushes, const Rollin
       ey.push_back(e.y());
       ez.push_back(e.z());
     }
+    if (p.true_rotation_deg && p.true_tilt_deg) {
+      rotation.push_back(*p.true_rotation_deg);
+      turned += *p.true_rotation_deg > kTurnDeg;
+      side_changed += *p.true_tilt_deg > kSideChangeDeg;
+    }
   }
   s.dx = QuartilesOf(dx);
   s.dy = QuartilesOf(dy);
@@ -72,7 +77,22 @@ PushSummary SummarisePushes(const std::vector<PushMeasure>& pushes, const Rollin
   s.validated = static_cast<int>(ex.size());
   if (!ex.empty())
     s.perceived_vs_true_error = Vec3(QuartilesOf(ex).median, QuartilesOf(ey).median, QuartilesOf(ez).median);
+  if (!rotation.empty()) {
+    s.true_rotation_median_deg = QuartilesOf(rotation).median;
+    s.true_turn_rate = static_cast<double>(turned) / rotation.size();
+    s.true_side_change_rate = static_cast<double>(side_changed) / rotation.size();
+  }
   return s;
+}
+
+RotationChange RotationBetween(const Mat3& before, const Mat3& after) {
+  constexpr double kDeg = 180.0 / M_PI;
+  RotationChange r;
+  r.angle_deg = Eigen::AngleAxisd(after * before.transpose()).angle() * kDeg;
+  // the world's up direction seen from the body, before and after
+  const Vec3 up_before = before.transpose() * Vec3::UnitZ(), up_after = after.transpose() * Vec3::UnitZ();
+  r.tilt_deg = std::acos(std::clamp(up_before.dot(up_after), -1.0, 1.0)) * kDeg;
+  return r;
 }
 
 }  // namespace macsi::experiments

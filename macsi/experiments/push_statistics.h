@@ -48,6 +48,8 @@ struct PushMeasure {
   bool view_changed = false;         ///< the main view after differs from the one before
   /// The true visible-surface centroid displacement, when the evaluation measured it.
   std::optional<Vec3> true_displacement;
+  /// The object's true rotation over the push (RotationBetween), when the evaluation measured it.
+  std::optional<double> true_rotation_deg, true_tilt_deg;
 };
 
 struct PushSummary {
@@ -63,7 +65,27 @@ struct PushSummary {
   /// number of pushes it is over (0: no ground truth recorded).
   Vec3 perceived_vs_true_error = Vec3::Zero();
   int validated = 0;
+  /// For validating the view changes against what the object did (0 without ground truth): the
+  /// median true rotation over the pushes, degrees, the share of pushes that turned it by more
+  /// than kTurnDeg, and the share that tilted it onto another side (tilt above kSideChangeDeg).
+  double true_rotation_median_deg = 0;
+  double true_turn_rate = 0;
+  double true_side_change_rate = 0;
 };
+
+/// The rotation an object underwent between two orientations (its body frame in a fixed frame
+/// whose z is up): the angle of the whole rotation, and the tilt, the angle between the body's up
+/// direction before and after (0 for a turn about the vertical; about 90° when a box tips from
+/// one face onto the next).
+struct RotationChange {
+  double angle_deg = 0;
+  double tilt_deg = 0;
+};
+RotationChange RotationBetween(const Mat3& before, const Mat3& after);
+
+/// A rotation above this (degrees) counts as a turn, a tilt above this as a change of side.
+inline constexpr double kTurnDeg = 30;
+inline constexpr double kSideChangeDeg = 45;
 
 /// |Δz| above this (m) counts as a topple.
 inline constexpr double kToppleDz = 0.02;

@@ -10,4 +10,8 @@ std::optional<Vec3> TrueVisibleCentroid(const sim::World& world, const RgbdFrame
   return gt::VisibleSurfaceCentroid(frame, segmentation, gt::ObjectIndex(world, id));
 }
 
+TrueObjectLook TrueLookOf(const sim::World& world, const RgbdFrame& frame, const std::string& id) {
+  return {TrueVisibleCentroid(world, frame, id), sim::ground_truth::ObjectStateOf(world, id).pose};
+}
+
 }  // namespace macsi::experiments

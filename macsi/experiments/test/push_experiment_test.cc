@@ -44,7 +44,7 @@ class PushExperimentTest : public ::testing::Test {
   static PushRunOptions Options(const std::string& name) {
     PushRunOptions o;
     o.out = *root_ / name;
-    o.true_centroid = TrueVisibleCentroid;
+    o.truth = TrueLookOf;
     o.progress = false;
     o.plots = false;
     o.jobs = 1;
@@ -88,6 +88,9 @@ TEST_F(PushExperimentTest, TwoRunsAgreeAndTheResultsHoldWhatTheFiguresRead) {
   EXPECT_LT(a["objects"]["green_box"]["median_dy"].get<double>(), 0.15);
   EXPECT_EQ(a["objects"]["blue_ball"]["rolling_class"], "rolls_freely");
   EXPECT_LT(a["objects"]["blue_ball"]["median_dy"].get<double>(), 0.5);
+  // the validation records what the object truly did: the box slid on the face it lay on
+  EXPECT_EQ(a["objects"]["green_box"]["true_rotation"]["side_change_rate"], 0.0);
+  EXPECT_LT(a["objects"]["green_box"]["true_rotation"]["median_deg"].get<double>(), 30.0);
   EXPECT_TRUE(a.contains("wall_s"));
   EXPECT_EQ(a["config"]["stroke_m"], c.stroke_m);
 
@@ -118,20 +121,20 @@ TEST_F(PushExperimentTest, ResumedRunEqualsUninterrupted) {
   c.objects = {"green_box"};
   const fs::path whole = *root_ / "whole" / "objects" / "green_box";
   const fs::path cut = *root_ / "cut" / "objects" / "green_box";
-  RunPushObject(c, "green_box", whole, TrueVisibleCentroid, false);
+  RunPushObject(c, "green_box", whole, TrueLookOf, false);
   // interrupted after the first trial (its state saved), then resumed
-  EXPECT_THROW(RunPushObject(c, "green_box", cut, TrueVisibleCentroid, false,
+  EXPECT_THROW(RunPushObject(c, "green_box", cut, TrueLookOf, false,
                              [](int done) {
                                if (done == 1) throw std::runtime_error("interrupted");
                              }),
                std::runtime_error);
   EXPECT_EQ(json::parse(ReadFile(cut / "trials.json"))["done"], 1);
-  RunPushObject(c, "green_box", cut, TrueVisibleCentroid, true);
+  RunPushObject(c, "green_box", cut, TrueLookOf, true);
   EXPECT_EQ(Trials(*root_ / "cut", "green_box"), Trials(*root_ / "whole", "green_box"));
   // another configuration cannot resume the run
   PushExperimentConfig other = c;
   other.stroke_m = 0.05;
-  EXPECT_THROW(RunPushObject(other, "green_box", cut, TrueVisibleCentroid, true), Error);
+  EXPECT_THROW(RunPushObject(other, "green_box", cut, TrueLookOf, true), Error);
 }
 
 TEST_F(PushExperimentTest, AnObjectRollingHalfAMetreStaysOnTheTableAndInView) {

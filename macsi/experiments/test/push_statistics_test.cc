@@ -56,6 +56,32 @@ TEST(PushStatisticsTest, SummaryCountsOnlyMeasuredPushes) {
   EXPECT_EQ(s.validated, 4);
   EXPECT_NEAR(s.perceived_vs_true_error.x(), 0.002, 1e-12);
   EXPECT_NEAR(s.perceived_vs_true_error.y(), 0.004, 1e-12);
+  EXPECT_EQ(s.true_turn_rate, 0.0);  // no true rotation recorded
+}
+
+TEST(PushStatisticsTest, RotationSeparatesATurnOnTheSpotFromAChangeOfSide) {
+  const Mat3 start = Eigen::AngleAxisd(0.3, Vec3::UnitZ()).toRotationMatrix();
+  // a quarter turn about the vertical: rotated, on the same side
+  const RotationChange turn = RotationBetween(start, Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()) * start);
+  EXPECT_NEAR(turn.angle_deg, 90, 1e-9);
+  EXPECT_NEAR(turn.tilt_deg, 0, 1e-6);
+  // tipped over onto the next face, whichever way it faces
+  const RotationChange tip = RotationBetween(start, Eigen::AngleAxisd(M_PI / 2, Vec3::UnitX()) * start);
+  EXPECT_NEAR(tip.angle_deg, 90, 1e-9);
+  EXPECT_NEAR(tip.tilt_deg, 90, 1e-9);
+  EXPECT_NEAR(RotationBetween(start, start).angle_deg, 0, 1e-6);
+
+  std::vector<PushMeasure> p(3);
+  const double angle[] = {10, 90, 95}, tilt[] = {0, 0, 90};
+  for (int i = 0; i < 3; ++i) {
+    p[i].measured = true;
+    p[i].true_rotation_deg = angle[i];
+    p[i].true_tilt_deg = tilt[i];
+  }
+  const PushSummary s = SummarisePushes(p);
+  EXPECT_DOUBLE_EQ(s.true_rotation_median_deg, 90);
+  EXPECT_DOUBLE_EQ(s.true_turn_rate, 2.0 / 3);
+  EXPECT_DOUBLE_EQ(s.true_side_change_rate, 1.0 / 3);
 }
 
 TEST(PushStatisticsTest, ObjectSummaryHasTheKeysThePlotsRead) {
