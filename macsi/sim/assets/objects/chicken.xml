@@ -1,7 +1,9 @@
-<!-- chicken: a tall, light plastic chicken on small feet; topples easily when pushed. -->
+<!-- chicken: a tall, light plastic chicken on small feet; topples easily when pushed. Its
+     feathers have darker tips (a random-mark texture), detail for the keypoints to hold on to. -->
 <mujoco model="chicken">
   <asset>
-    <material name="chicken_feathers" rgba="0.97 0.85 0.2 1" specular="0.1"/>
+    <texture name="chicken_feather_tips" type="cube" builtin="flat" rgb1="0.97 0.85 0.2" rgb2="0.97 0.85 0.2" mark="random" random="0.25" markrgb="0.8 0.55 0.1" width="16" height="16"/>
+    <material name="chicken_feathers" texture="chicken_feather_tips" rgba="1 1 1 1" specular="0.1"/>
     <material name="chicken_comb" rgba="0.85 0.1 0.1 1"/>
     <material name="chicken_beak" rgba="0.95 0.5 0.05 1"/>
     <material name="chicken_eye" rgba="0.05 0.05 0.05 1"/>

@@ -1,7 +1,12 @@
-<!-- gray dog: a toy dog standing on four legs; does not roll; lies on either flank. -->
+<!-- gray dog: a toy dog standing on four legs; does not roll; lies on either flank. Its fur is
+     flecked with darker patches (a 16x16 random-mark texture per cube face): a single flat grey
+     gave the keypoint detector only the shading and the silhouette, and the same flank seen
+     again after a push matched its own view so weakly that views split (31 views of 60 images in
+     experiment III-A, seed 1). -->
 <mujoco model="gray_dog">
   <asset>
-    <material name="gray_dog_fur" rgba="0.55 0.56 0.58 1" specular="0.05"/>
+    <texture name="gray_dog_patches" type="cube" builtin="flat" rgb1="0.55 0.56 0.58" rgb2="0.55 0.56 0.58" mark="random" random="0.25" markrgb="0.3 0.3 0.32" width="16" height="16"/>
+    <material name="gray_dog_fur" texture="gray_dog_patches" rgba="1 1 1 1" specular="0.05"/>
     <material name="gray_dog_dark" rgba="0.25 0.25 0.27 1"/>
   </asset>
   <body name="gray_dog" childclass="object">

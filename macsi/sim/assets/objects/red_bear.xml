@@ -1,10 +1,15 @@
 <!-- red bear: a sitting plush bear; soft, high friction, heavy bottom; does not roll and rarely
      changes its pose when pushed. It sits on a flat seat (the squashed plush under it): on the
      ellipsoid's lowest point and its legs alone it rocked, and a push toppled it in about a
-     third of the pushes (experiment III-A, seed 1: 9 of 30, against 1 of 30 on the seat). -->
+     third of the pushes (experiment III-A, seed 1: 9 of 30, against 1 of 30 on the seat). Its
+     plush is tufted with darker red (a 16x16 random-mark texture per cube face): in one flat red
+     the same side seen again after a push matched its own view with a likelihood of about 0.1,
+     views split (34 views of 60 images) and the main view "changed" in a third of the pushes,
+     though only 2 of 30 turned the bear by more than 30 degrees. -->
 <mujoco model="red_bear">
   <asset>
-    <material name="red_bear_plush" rgba="0.75 0.12 0.12 1" specular="0.02"/>
+    <texture name="red_bear_tufts" type="cube" builtin="flat" rgb1="0.75 0.12 0.12" rgb2="0.75 0.12 0.12" mark="random" random="0.25" markrgb="0.35 0.03 0.03" width="16" height="16"/>
+    <material name="red_bear_plush" texture="red_bear_tufts" rgba="1 1 1 1" specular="0.02"/>
     <material name="red_bear_muzzle" rgba="0.95 0.8 0.7 1" specular="0.02"/>
     <material name="red_bear_eye" rgba="0.05 0.05 0.05 1"/>
   </asset>
