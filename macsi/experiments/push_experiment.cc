@@ -535,7 +535,7 @@ json SummariseObjectTrials(const json& trials, const RollingThresholds& threshol
                                     {"n", s.validated}};
   // what the object truly did, to read the view changes against (validation only)
   j["true_rotation"] = {{"median_deg", s.true_rotation_median_deg}, {"turn_rate", s.true_turn_rate},
-                        {"side_change_rate", s.true_side_change_rate}};
+                        {"tilt_rate", s.true_tilt_rate}};
   // per resting side the caregiver chose (how the rolling depends on it)
   std::map<std::string, json> by_side;
   for (const json& t : trials) by_side[t.value("side", "")].push_back(t);
@@ -736,7 +736,19 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
      << Fixed(1000 * result["perceived_vs_true_error_m"]["x"].get<double>(), 1) << " mm in x, "
      << Fixed(1000 * result["perceived_vs_true_error_m"]["y"].get<double>(), 1) << " mm in y over " << ex.size()
      << " pushes.\n\n";
-  md << "Wall time " << Fixed(wall_s, 0) << " s (worker processes: " << Fixed(object_wall, 0) << " s wall, "
+  md << "What the pushes truly did to each object, to read the view changes against (the object's true "
+        "orientation before and after, for validation only): the share of pushes that turned it by more than "
+     << kTurnDeg << "°, the share that tilted it by more than " << kTiltDeg
+     << "° (its up direction seen from the object moved that much: it tipped onto another side, or rolled), and "
+        "the share whose main view changed:";
+  for (const std::string& id : ids) {
+    if (!objects.contains(id) || !objects[id].contains("true_rotation")) continue;
+    const json& r = objects[id]["true_rotation"];
+    md << " " << objects[id]["name"].get<std::string>() << " " << Fixed(100 * r["turn_rate"].get<double>(), 0)
+       << " / " << Fixed(100 * r["tilt_rate"].get<double>(), 0) << " / "
+       << Fixed(100 * objects[id]["view_change_rate"].get<double>(), 0) << " %;";
+  }
+  md << "\n\nWall time " << Fixed(wall_s, 0) << " s (worker processes: " << Fixed(object_wall, 0) << " s wall, "
      << Fixed(object_cpu, 0) << " s CPU in all); the paper's 420 pushes took 6–7 hours on the robot.\n\n";
   md << "![Fig. 9a](fig9a_displacement.png)\n\n![Fig. 9b](fig9b_views.png)\n\n![Fig. 13](fig13_rolling.png)\n\n";
   md << "Files: `result.json` (per object: quartiles of Δx, Δy, Δz, view_change_rate, n_views, rolling_class, "

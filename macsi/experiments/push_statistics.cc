@@ -45,7 +45,7 @@ PushSummary SummarisePushes(const std::vector<PushMeasure>& pushes, const Rollin
   PushSummary s;
   s.trials = static_cast<int>(pushes.size());
   std::vector<double> dx, dy, dz, ex, ey, ez, rotation;
-  int changed = 0, toppled = 0, turned = 0, side_changed = 0;
+  int changed = 0, toppled = 0, turned = 0, tilted = 0;
   for (const PushMeasure& p : pushes) {
     if (!p.measured) continue;
     ++s.measured;
@@ -63,7 +63,7 @@ PushSummary SummarisePushes(const std::vector<PushMeasure>& pushes, const Rollin
     if (p.true_rotation_deg && p.true_tilt_deg) {
       rotation.push_back(*p.true_rotation_deg);
       turned += *p.true_rotation_deg > kTurnDeg;
-      side_changed += *p.true_tilt_deg > kSideChangeDeg;
+      tilted += *p.true_tilt_deg > kTiltDeg;
     }
   }
   s.dx = QuartilesOf(dx);
@@ -80,7 +80,7 @@ PushSummary SummarisePushes(const std::vector<PushMeasure>& pushes, const Rollin
   if (!rotation.empty()) {
     s.true_rotation_median_deg = QuartilesOf(rotation).median;
     s.true_turn_rate = static_cast<double>(turned) / rotation.size();
-    s.true_side_change_rate = static_cast<double>(side_changed) / rotation.size();
+    s.true_tilt_rate = static_cast<double>(tilted) / rotation.size();
   }
   return s;
 }

@@ -67,10 +67,11 @@ struct PushSummary {
   int validated = 0;
   /// For validating the view changes against what the object did (0 without ground truth): the
   /// median true rotation over the pushes, degrees, the share of pushes that turned it by more
-  /// than kTurnDeg, and the share that tilted it onto another side (tilt above kSideChangeDeg).
+  /// than kTurnDeg, and the share that tilted it by more than kTiltDeg (onto another side,
+  /// or rolling: a rolled can's up direction moves too).
   double true_rotation_median_deg = 0;
   double true_turn_rate = 0;
-  double true_side_change_rate = 0;
+  double true_tilt_rate = 0;
 };
 
 /// The rotation an object underwent between two orientations (its body frame in a fixed frame
@@ -83,9 +84,9 @@ struct RotationChange {
 };
 RotationChange RotationBetween(const Mat3& before, const Mat3& after);
 
-/// A rotation above this (degrees) counts as a turn, a tilt above this as a change of side.
+/// A rotation above this (degrees) counts as a turn; a tilt above this (onto another side, or rolled).
 inline constexpr double kTurnDeg = 30;
-inline constexpr double kSideChangeDeg = 45;
+inline constexpr double kTiltDeg = 45;
 
 /// |Δz| above this (m) counts as a topple.
 inline constexpr double kToppleDz = 0.02;

@@ -89,7 +89,7 @@ TEST_F(PushExperimentTest, TwoRunsAgreeAndTheResultsHoldWhatTheFiguresRead) {
   EXPECT_EQ(a["objects"]["blue_ball"]["rolling_class"], "rolls_freely");
   EXPECT_LT(a["objects"]["blue_ball"]["median_dy"].get<double>(), 0.5);
   // the validation records what the object truly did: the box slid on the face it lay on
-  EXPECT_EQ(a["objects"]["green_box"]["true_rotation"]["side_change_rate"], 0.0);
+  EXPECT_EQ(a["objects"]["green_box"]["true_rotation"]["tilt_rate"], 0.0);
   EXPECT_LT(a["objects"]["green_box"]["true_rotation"]["median_deg"].get<double>(), 30.0);
   EXPECT_TRUE(a.contains("wall_s"));
   EXPECT_EQ(a["config"]["stroke_m"], c.stroke_m);

@@ -81,7 +81,7 @@ TEST(PushStatisticsTest, RotationSeparatesATurnOnTheSpotFromAChangeOfSide) {
   const PushSummary s = SummarisePushes(p);
   EXPECT_DOUBLE_EQ(s.true_rotation_median_deg, 90);
   EXPECT_DOUBLE_EQ(s.true_turn_rate, 2.0 / 3);
-  EXPECT_DOUBLE_EQ(s.true_side_change_rate, 1.0 / 3);
+  EXPECT_DOUBLE_EQ(s.true_tilt_rate, 1.0 / 3);
 }
 
 TEST(PushStatisticsTest, ObjectSummaryHasTheKeysThePlotsRead) {
