@@ -753,7 +753,7 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
   md << "![Fig. 9a](fig9a_displacement.png)\n\n![Fig. 9b](fig9b_views.png)\n\n![Fig. 13](fig13_rolling.png)\n\n";
   md << "Files: `result.json` (per object: quartiles of Δx, Δy, Δz, view_change_rate, n_views, rolling_class, "
         "perceived_vs_true_error_m, by_side; config; wall time), `objects.csv` (one row per object), "
-        "`trials.csv` (one row per push, with the true displacement for validation), `objects/<id>/trials.json` "
+        "`trials.csv` (one row per push, with the true displacement and rotation for validation), `objects/<id>/trials.json` "
         "(everything each push recorded).\n";
   WriteFileAtomic(dir / "report.md", md.str());
   return result;
