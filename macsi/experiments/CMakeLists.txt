@@ -40,7 +40,8 @@ macsi_cc_test(
 )
 
 # Experiment III-A, the push-left study: the loop joins macsi_experiments_loop (and its guard
-# against ground truth); its validation against the segmentation render joins the evaluation.
+# against ground truth); its validation against the segmentation render and the true poses joins
+# the evaluation, which links the loop for the TruthProbe's TrueObjectLook.
 target_sources(macsi_experiments_loop PRIVATE push_experiment.h push_experiment.cc push_statistics.h push_statistics.cc)
 target_sources(macsi_experiments_evaluation PRIVATE evaluation/push_validation.h evaluation/push_validation.cc)
 target_link_libraries(macsi_experiments_evaluation PUBLIC macsi::sim_ground_truth macsi::experiments_loop)
