@@ -1,5 +1,6 @@
 <!-- yellow train: a toy locomotive on three free-spinning axles with a tall cabin and chimney;
-     rolls along its length and, being tall and light, topples when pushed from the side. -->
+     rolls along its length. Pushed from the side it slides on its wheels: in experiment III-A
+     (seeds 1-5, 150 pushes) no push tipped it over. -->
 <mujoco model="yellow_train">
   <asset>
     <material name="yellow_train_paint" rgba="0.97 0.85 0.1 1" specular="0.4"/>
