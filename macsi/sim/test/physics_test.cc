@@ -83,9 +83,10 @@ TEST_P(RestTest, EveryObjectSettlesOnEachSide) {
     // the side placed is the side it rests on: its up axis barely moved since placement
     const Vec3 up_placed = before[i].pose.linear().transpose() * Vec3::UnitZ();
     const Vec3 up_now = after[i].pose.linear().transpose() * Vec3::UnitZ();
-    if (!spec.sides[side_index].random_orientation)
+    if (!spec.sides[side_index].random_orientation) {
       EXPECT_GT(up_placed.dot(up_now), std::cos(10 * M_PI / 180)) << after[i].id << " rolled off side "
                                                                   << spec.sides[side_index].name;
+    }
   }
 }
 
