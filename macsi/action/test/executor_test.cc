@@ -360,8 +360,12 @@ TEST(ExecutorTest, GiveRotateAndPutOnComplete) {
     EXPECT_TRUE(o.success) << type << ": " << o.message;
     EXPECT_FALSE(o.holding_at_end) << type;
     const Vec3 after = rig.ObjectPosition("green_box");
-    if (std::string(type) == "put_on") EXPECT_LT((after.head<2>() - Vec2(0.42, -0.18)).norm(), 0.04) << after.transpose();
-    if (std::string(type) == "give") EXPECT_GT(after.x() - before.x(), 0.05) << after.transpose();
+    if (std::string(type) == "put_on") {
+      EXPECT_LT((after.head<2>() - Vec2(0.42, -0.18)).norm(), 0.04) << after.transpose();
+    }
+    if (std::string(type) == "give") {
+      EXPECT_GT(after.x() - before.x(), 0.05) << after.transpose();
+    }
   }
 }
 

@@ -44,8 +44,11 @@ TEST(MujocoBodyTest, HoldsItsPostureAgainstGravity) {
   EXPECT_NEAR(b.time_s, world->time(), 1e-12);
   // the home posture, hands open and still
   const std::vector<double> home = body.HomePosture();
-  for (int i = 0; i < 20; ++i)
-    if (i != 11 && i != 19) EXPECT_NEAR(b.q[i], home[i], 0.02) << body.joints()[i].name;
+  for (int i = 0; i < 20; ++i) {
+    if (i != 11 && i != 19) {
+      EXPECT_NEAR(b.q[i], home[i], 0.02) << body.joints()[i].name;
+    }
+  }
   EXPECT_LT(b.hands[0].linear_velocity.norm(), 0.01);  // m/s: a residual tremor of the PD loop
   EXPECT_NEAR(b.hands[0].finger_aperture, home[11] / 0.06, 0.02);
 }
