@@ -660,6 +660,7 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
       for (int i = 0; i < 3; ++i) s += "," + (p.contains(key) ? std::to_string(p[key][i].get<double>()) : "");
       return s;
     };
+    auto num = [&](const char* key) { return t.contains(key) ? std::to_string(t[key].get<double>()) : std::string(); };
     const json pre = t.value("pre", json::object()), post = t.value("post", json::object());
     tc << t["object"].get<std::string>() << "," << t["trial"] << "," << t.value("side", "") << ","
        << (t.value("measured", false) ? 1 : 0) << v3(pre, "centroid") << v3(post, "centroid") << v3(t, "displacement")
@@ -669,8 +670,7 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
        << (post.contains("view") ? (post["view"]["new_view"].get<bool>() ? "1" : "0") : "") << "," << t["n_views"]
        << "," << (t.contains("push") ? (t["push"]["contact"].get<bool>() ? "1" : "0") : "") << ","
        << (t.contains("push") ? t["push"]["reflex"].get<std::string>() : "") << v3(t, "true_displacement") << ","
-       << (t.contains("true_rotation_deg") ? std::to_string(t["true_rotation_deg"].get<double>()) : "") << ","
-       << (t.contains("true_tilt_deg") ? std::to_string(t["true_tilt_deg"].get<double>()) : "") << ",\""
+       << num("true_rotation_deg") << "," << num("true_tilt_deg") << ",\""
        << t.value("note", "") << "\"\n";
   }
   WriteFileAtomic(dir / "trials.csv", tc.str());
