@@ -1,9 +1,12 @@
 <!-- yellow car: a toy car on four free-spinning wheels; rolls along its length, slides (does not
      roll) sideways. The body shell covers the wheels so that pushes touch the body, not the wheel
-     faces (box-on-cylinder-face contacts are unstable). -->
+     faces (box-on-cylinder-face contacts are unstable). The paint is flecked with darker orange
+     (a 16x16 random-mark texture per cube face, like the dog's and the bear's), so that the
+     keypoint detector finds more on it than the silhouette and the windows. -->
 <mujoco model="yellow_car">
   <asset>
-    <material name="yellow_car_paint" rgba="0.98 0.8 0.05 1" specular="0.5"/>
+    <texture name="yellow_car_decals" type="cube" builtin="flat" rgb1="0.98 0.8 0.05" rgb2="0.98 0.8 0.05" mark="random" random="0.25" markrgb="0.75 0.35 0.02" width="16" height="16"/>
+    <material name="yellow_car_paint" texture="yellow_car_decals" rgba="1 1 1 1" specular="0.5"/>
     <material name="yellow_car_glass" rgba="0.35 0.55 0.75 1" specular="0.6"/>
     <material name="yellow_car_tyre" rgba="0.08 0.08 0.08 1"/>
     <material name="yellow_car_light" rgba="0.95 0.2 0.1 1"/>
