@@ -131,14 +131,9 @@ CuriosityExperimentConfig ReadCuriosityExperimentConfig(const YAML::Node& node, 
   }
   if (r.Has("appearance")) {
     YamlReader sub = r.Child("appearance");
-    // an appearance map overrides the experiment's appearance defaults, its new-view likelihood
-    // included, not the module's
-    const YAML::Node& n = sub.node();
-    const bool sets_new_view = n.IsMap() && n["recognition"] && n["recognition"].IsMap() &&
-                               n["recognition"]["new_view_likelihood"];
-    c.appearance = appearance::ReadAppearanceConfig(sub);
-    if (!sets_new_view)
-      c.appearance.recognition.new_view_likelihood = CuriosityExperimentConfig::DefaultAppearance().recognition.new_view_likelihood;
+    // an appearance map overrides the experiment's appearance defaults (its new-view likelihood
+    // included), not the module's
+    c.appearance = appearance::ReadAppearanceConfig(sub, c.appearance);
   }
   r.Finish();
   return c;

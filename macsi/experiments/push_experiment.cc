@@ -98,7 +98,8 @@ PushExperimentConfig ReadPushExperimentConfig(const fs::path& path) {
   }
   if (r.Has("appearance")) {
     YamlReader sub = r.Child("appearance");
-    c.appearance = appearance::ReadAppearanceConfig(sub);
+    // on top of the experiment's appearance defaults (its new-view likelihood included)
+    c.appearance = appearance::ReadAppearanceConfig(sub, c.appearance);
   }
   r.Finish();
   return c;

@@ -91,8 +91,9 @@ struct PushExperimentConfig {
 
 /// Reads a YAML file of the config (every key optional; unknown keys are an error). The keys are
 /// the fields above; rolling thresholds as rolling_free_m and rolling_axis_m; `caregiver`,
-/// `action`, `body` and `appearance` maps as their modules read them (an `appearance` map starts
-/// from the module's defaults, new_view_likelihood 0.25 included).
+/// `action`, `body` and `appearance` maps as their modules read them (an `appearance` map
+/// overrides the experiment's appearance defaults above: new_view_likelihood stays 0.10 unless
+/// the map sets it).
 PushExperimentConfig ReadPushExperimentConfig(const std::filesystem::path& path);
 nlohmann::json ToJson(const PushExperimentConfig& config);
 

@@ -137,6 +137,23 @@ TEST_F(PushExperimentTest, ResumedRunEqualsUninterrupted) {
   EXPECT_THROW(RunPushObject(other, "green_box", cut, TrueLookOf, true), Error);
 }
 
+// The experiment's own new-view likelihood survives an appearance map that does not set it, and
+// a map that sets it wins.
+TEST_F(PushExperimentTest, AppearanceMapStartsFromTheExperimentsDefaults) {
+  const double own = PushExperimentConfig::DefaultAppearance().recognition.new_view_likelihood;
+  EXPECT_NE(own, appearance::AppearanceConfig{}.recognition.new_view_likelihood);
+  fs::create_directories(*root_);
+  const fs::path a = *root_ / "appearance_a.yaml";
+  WriteFileAtomic(a, "trials: 3\nappearance:\n  crop:\n    size_px: 96\n");
+  const PushExperimentConfig ca = ReadPushExperimentConfig(a);
+  EXPECT_EQ(ca.trials, 3);
+  EXPECT_EQ(ca.appearance.crop.size_px, 96);
+  EXPECT_EQ(ca.appearance.recognition.new_view_likelihood, own);
+  const fs::path b = *root_ / "appearance_b.yaml";
+  WriteFileAtomic(b, "appearance:\n  recognition:\n    new_view_likelihood: 0.3\n");
+  EXPECT_EQ(ReadPushExperimentConfig(b).appearance.recognition.new_view_likelihood, 0.3);
+}
+
 TEST_F(PushExperimentTest, AnObjectRollingHalfAMetreStaysOnTheTableAndInView) {
   const PushExperimentConfig c;
   auto world = sim::World::Create(sim::SceneSpec{}, sim::LoadDefaultCatalogue());

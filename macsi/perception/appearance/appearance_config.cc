@@ -211,8 +211,8 @@ void AppearanceConfig::Validate() const {
   AtLeast("recognition.max_parts", recognition.max_parts, 1);
 }
 
-AppearanceConfig ReadAppearanceConfig(YamlReader& reader) {
-  AppearanceConfig c;
+AppearanceConfig ReadAppearanceConfig(YamlReader& reader, const AppearanceConfig& base) {
+  AppearanceConfig c = base;
   Reader v(reader);
   VisitAll(c, v);
   reader.Finish();

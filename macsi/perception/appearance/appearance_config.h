@@ -119,8 +119,9 @@ struct AppearanceConfig {
   void Validate() const;
 };
 
-/// Reads a config from YAML (every key optional; unknown keys are an error).
-AppearanceConfig ReadAppearanceConfig(YamlReader& reader);
+/// Reads a config from YAML (every key optional; unknown keys are an error). Keys the map does
+/// not hold keep their value in `base` (the module's defaults when not given).
+AppearanceConfig ReadAppearanceConfig(YamlReader& reader, const AppearanceConfig& base = AppearanceConfig{});
 AppearanceConfig LoadAppearanceConfig(const std::filesystem::path& path);
 /// The YAML text of a config (every field), readable by ReadAppearanceConfig.
 std::string AppearanceConfigToYaml(const AppearanceConfig& config);
