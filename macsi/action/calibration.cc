@@ -32,6 +32,7 @@ void CalibrationConfig::Read(YamlReader& r) {
   }
   r.Read("move_duration_s", &move_duration_s);
   r.Read("settle_s", &settle_s);
+  r.Allow("detector");  // a known key, present or not
   if (r.Has("detector")) {
     YamlReader d = r.Child("detector");
     d.Read("hue_min", &detector.hue_min);

@@ -43,6 +43,20 @@ if(MACSI_BUILD_TESTS)
            $<TARGET_FILE:macsi> perceive --source sim:${td}/no_such_scene.yaml --out ${cli_out}/h)
   add_test(NAME cli.perceive_scenario_needs_sim COMMAND ${expect} "--scenario fig4 needs --source sim:SCENE"
            $<TARGET_FILE:macsi> perceive --source bag:${td}/no_such_bag --scenario fig4 --out ${cli_out}/i)
+  # the experiments check their input before any work (the evaluation database takes seconds to
+  # record, a design many minutes to run), and --resume needs something to resume
+  add_test(NAME cli.curiosity_unknown_object COMMAND ${expect} "unknown object 'red_beer'.*known objects"
+           $<TARGET_FILE:macsi> experiment curiosity --objects red_beer --out ${cli_out}/j)
+  add_test(NAME cli.curiosity_zero_steps COMMAND ${expect} "steps must be >= 1"
+           $<TARGET_FILE:macsi> experiment curiosity --config ${td}/curiosity_zero_steps.yaml --out ${cli_out}/k)
+  add_test(NAME cli.curiosity_resume_nothing COMMAND ${expect} "nothing to resume in .*no_such_run: no run there"
+           $<TARGET_FILE:macsi> experiment curiosity --resume ${cli_out}/no_such_run)
+  add_test(NAME cli.design_resume_nothing COMMAND ${expect} "nothing to resume in .*no_such_design: no design there"
+           $<TARGET_FILE:macsi> experiment curiosity --all-conditions --resume ${cli_out}/no_such_design)
+  add_test(NAME cli.push_resume_nothing COMMAND ${expect} "nothing to resume in .*no_such_study: no study there"
+           $<TARGET_FILE:macsi> experiment push --resume --out ${cli_out}/no_such_study)
+  add_test(NAME cli.push_misspelled_section COMMAND ${expect} "unknown key 'appearence' \\(known keys: action, appearance,"
+           $<TARGET_FILE:macsi> experiment push --config ${td}/push_misspelled_key.yaml --out ${cli_out}/l)
   add_test(NAME cli.help COMMAND $<TARGET_FILE:macsi> --help)
   set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "render")
 endif()

@@ -18,12 +18,21 @@
 #include "macsi/experiments/design.h"
 #include "macsi/experiments/evaluation/evaluation_set.h"
 #include "macsi/experiments/parallel.h"
+#include "macsi/sim/catalogue.h"
 
 namespace macsi::apps {
 
 namespace fs = std::filesystem;
 
 namespace {
+
+// Checks a config before any work is done (the evaluation database takes a while to record):
+// its values, and that every object is in the catalogue.
+void CheckConfig(const experiments::CuriosityExperimentConfig& c) {
+  c.Validate();
+  const sim::ObjectCatalogue catalogue = sim::LoadDefaultCatalogue();
+  for (const std::string& id : c.objects) catalogue.Get(id);  // an unknown id fails here
+}
 
 // Records the evaluation database into dir unless it is there already.
 void EnsureEvaluationDatabase(const fs::path& dir, const experiments::CuriosityExperimentConfig& c) {
@@ -110,11 +119,17 @@ void AddExperimentCommand(CLI::App& app) {
       config.strategy = opt->strategy;
       config.teacher = opt->teacher;
       config.seed = opt->seed;
+      CheckConfig(config);
+      if (resume && !fs::exists(out / "state.json"))
+        Fail("nothing to resume in ", out.string(), ": no run there (state.json); give --out to start one");
       const nlohmann::json summary =
           RunCuriosityWithEvaluation(config, out, resume, !opt->quiet, !opt->no_plots, opt->save_frames, nullptr);
       std::printf("%s\n", summary.dump(2).c_str());
       return;
     }
+    CheckConfig(config);
+    if (resume && (!fs::is_directory(out) || fs::is_empty(out)))
+      Fail("nothing to resume in ", out.string(), ": no design there; give --out to start one");
     experiments::DesignOptions d;
     d.out = out;
     d.seeds = opt->seeds;

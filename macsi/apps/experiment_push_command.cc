@@ -59,6 +59,8 @@ void AddExperimentPushCommand(CLI::App& experiment) {
       for (const std::string& id : config.objects) experiments::RunPushWorker(config, id, opt->out, probe, opt->save_frames);
       return;
     }
+    if (opt->resume && !std::filesystem::exists(std::filesystem::path(opt->out) / "study.json"))
+      Fail("nothing to resume in ", opt->out, ": no study there (study.json); run without --resume to start one");
     experiments::PushRunOptions options;
     options.out = opt->out;
     options.truth = probe;

@@ -42,6 +42,7 @@ int ConductorNodeMain(middleware::NodeContext& ctx) {
   r.Read("save_frames", &save_frames);
   r.Read("wait_s", &wait_s);
   experiments::CuriosityNodeNames names;
+  r.Allow("modules");  // a known key, present or not
   if (r.Has("modules")) {
     YamlReader m = r.Child("modules");
     m.Read("sim", &names.sim);

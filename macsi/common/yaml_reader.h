@@ -51,6 +51,16 @@ class YamlReader {
   bool Has(const std::string& key) const { return node_.IsMap() && node_[key]; }
   /// A sub-reader for a map or sequence under key; marks key as known.
   YamlReader Child(const std::string& key);
+  /// Calls read(sub) with a sub-reader for the node under key when there is one. The key is
+  /// known either way, so the unknown-key message lists it beside the scalar keys.
+  template <typename F>
+  bool Section(const std::string& key, F&& read) {
+    expected_.insert(key);
+    if (!Has(key)) return false;
+    YamlReader sub = Child(key);
+    read(sub);
+    return true;
+  }
   /// Elements of a sequence node under key (empty if absent); marks key as known.
   std::vector<YamlReader> Sequence(const std::string& key);
 

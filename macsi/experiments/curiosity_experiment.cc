@@ -117,24 +117,12 @@ CuriosityExperimentConfig ReadCuriosityExperimentConfig(const YAML::Node& node, 
   r.Read("evaldb_images", &c.evaldb_images);
   r.Read("settle_s", &c.settle_s);
   r.Read("competence_likelihood", &c.competence_likelihood);
-  if (r.Has("curiosity")) {
-    YamlReader sub = r.Child("curiosity");
-    c.curiosity.Read(sub);
-  }
-  if (r.Has("caregiver")) {
-    YamlReader sub = r.Child("caregiver");
-    c.caregiver.Read(sub);
-  }
-  if (r.Has("action")) {
-    YamlReader sub = r.Child("action");
-    c.action.Read(sub);
-  }
-  if (r.Has("appearance")) {
-    YamlReader sub = r.Child("appearance");
-    // an appearance map overrides the experiment's appearance defaults (its new-view likelihood
-    // included), not the module's
-    c.appearance = appearance::ReadAppearanceConfig(sub, c.appearance);
-  }
+  r.Section("curiosity", [&](YamlReader& sub) { c.curiosity.Read(sub); });
+  r.Section("caregiver", [&](YamlReader& sub) { c.caregiver.Read(sub); });
+  r.Section("action", [&](YamlReader& sub) { c.action.Read(sub); });
+  // an appearance map overrides the experiment's appearance defaults (its new-view likelihood
+  // included), not the module's
+  r.Section("appearance", [&](YamlReader& sub) { c.appearance = appearance::ReadAppearanceConfig(sub, c.appearance); });
   r.Finish();
   return c;
 }

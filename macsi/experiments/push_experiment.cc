@@ -84,23 +84,11 @@ PushExperimentConfig ReadPushExperimentConfig(const fs::path& path) {
   r.Read("max_presents", &c.max_presents);
   r.Read("rolling_free_m", &c.rolling.free_m);
   r.Read("rolling_axis_m", &c.rolling.axis_m);
-  if (r.Has("caregiver")) {
-    YamlReader sub = r.Child("caregiver");
-    c.caregiver.Read(sub);
-  }
-  if (r.Has("action")) {
-    YamlReader sub = r.Child("action");
-    c.action.Read(sub);
-  }
-  if (r.Has("body")) {
-    YamlReader sub = r.Child("body");
-    c.body.Read(sub);
-  }
-  if (r.Has("appearance")) {
-    YamlReader sub = r.Child("appearance");
-    // on top of the experiment's appearance defaults (its new-view likelihood included)
-    c.appearance = appearance::ReadAppearanceConfig(sub, c.appearance);
-  }
+  r.Section("caregiver", [&](YamlReader& sub) { c.caregiver.Read(sub); });
+  r.Section("action", [&](YamlReader& sub) { c.action.Read(sub); });
+  r.Section("body", [&](YamlReader& sub) { c.body.Read(sub); });
+  // on top of the experiment's appearance defaults (its new-view likelihood included)
+  r.Section("appearance", [&](YamlReader& sub) { c.appearance = appearance::ReadAppearanceConfig(sub, c.appearance); });
   r.Finish();
   return c;
 }

@@ -30,6 +30,7 @@ namespace rtps = eprosima::fastrtps::rtps;
 
 void ReadParticipantConfig(YamlReader& r, ParticipantConfig* c) {
   r.Read("domain_id", &c->domain_id);
+  r.Allow("transport");  // a known key, present or not
   if (r.Has("transport")) {
     YamlReader t = r.Child("transport");
     TransportConfig& tc = c->transport;

@@ -1,0 +1,2 @@
+# a curiosity-experiment config with no decision steps
+steps: 0
