@@ -79,9 +79,21 @@ void WriteDepthPng(const fs::path& path, const cv::Mat& depth_m) {
   if (!cv::imwrite(path.string(), DepthToMillimetres(depth_m))) Fail("cannot write ", path.string());
 }
 
+namespace {
+
+// cv::imread of a file that is not there logs a warning of its own before returning nothing:
+// the missing file is reported here instead, as the one error.
+cv::Mat ReadImage(const fs::path& path, int flags, const char* what) {
+  if (!fs::exists(path)) Fail("cannot read ", what, " ", path.string(), ": no such file");
+  cv::Mat m = cv::imread(path.string(), flags);
+  if (m.empty()) Fail("cannot read ", what, " ", path.string(), ": not a readable image");
+  return m;
+}
+
+}  // namespace
+
 cv::Mat ReadDepthPng(const fs::path& path) {
-  cv::Mat mm = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-  if (mm.empty()) Fail("cannot read depth image ", path.string());
+  cv::Mat mm = ReadImage(path, cv::IMREAD_UNCHANGED, "depth image");
   if (mm.type() != CV_16U) Fail(path.string(), ": depth must be a 16-bit single-channel PNG in millimetres");
   return DepthFromMillimetres(mm);
 }
@@ -115,8 +127,7 @@ void WriteRgbdFrame(const fs::path& dir, const RgbdFrame& frame) {
 RgbdFrame ReadRgbdFrame(const fs::path& dir) {
   RgbdFrame f;
   const fs::path rgb = dir / "rgb.png";
-  f.bgr = cv::imread(rgb.string(), cv::IMREAD_COLOR);
-  if (f.bgr.empty()) Fail("cannot read colour image ", rgb.string());
+  f.bgr = ReadImage(rgb, cv::IMREAD_COLOR, "colour image");
   if (fs::exists(dir / "depth.png")) f.depth = ReadDepthPng(dir / "depth.png");
   if (fs::exists(dir / "camera.json")) f.camera = ReadCameraJson(dir / "camera.json");
   return f;

@@ -70,5 +70,26 @@ TEST(RgbdFrameTest, MalformedCameraJsonIsAClearError) {
   fs::remove(p);
 }
 
+// A frame folder without its colour image, or with a file that is no image, is one clear error.
+TEST(RgbdFrameTest, MissingOrCorruptImageIsAClearError) {
+  const fs::path dir = fs::temp_directory_path() / "macsi_bad_frame";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto message = [&] {
+    try {
+      ReadRgbdFrame(dir);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message().find("rgb.png: no such file"), std::string::npos) << message();
+  {
+    std::ofstream(dir / "rgb.png") << "not a png";
+  }
+  EXPECT_NE(message().find("rgb.png: not a readable image"), std::string::npos) << message();
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace macsi
