@@ -57,6 +57,10 @@ if(MACSI_BUILD_TESTS)
            $<TARGET_FILE:macsi> experiment push --resume --out ${cli_out}/no_such_study)
   add_test(NAME cli.push_misspelled_section COMMAND ${expect} "unknown key 'appearence' \\(known keys: action, appearance,"
            $<TARGET_FILE:macsi> experiment push --config ${td}/push_misspelled_key.yaml --out ${cli_out}/l)
+  add_test(NAME cli.curiosity_negative_steps COMMAND ${expect} "--steps: must be a whole number >= 1, not '-3'"
+           $<TARGET_FILE:macsi> experiment curiosity --steps -3 --out ${cli_out}/m)
+  add_test(NAME cli.push_negative_jobs COMMAND ${expect} "--jobs: must be a whole number >= 0, not '-1'"
+           $<TARGET_FILE:macsi> experiment push --jobs -1 --out ${cli_out}/n)
   add_test(NAME cli.help COMMAND $<TARGET_FILE:macsi> --help)
   set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "render")
 endif()

@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "macsi/apps/commands.h"
+#include "macsi/apps/count_option.h"
 #include "macsi/apps/list_option.h"
 #include "macsi/caregiver/evaluation_database.h"
 #include "macsi/common/error.h"
@@ -91,14 +92,14 @@ void AddExperimentCommand(CLI::App& app) {
   cur->add_option("--strategy", opt->strategy, "sgim|random")->check(CLI::IsMember({"sgim", "random"}))->capture_default_str();
   cur->add_option("--teacher", opt->teacher, "unbiased|biased")->check(CLI::IsMember({"unbiased", "biased"}))->capture_default_str();
   cur->add_option("--objects", opt->objects, "Comma-separated object ids (default: the paper's five)");
-  cur->add_option("--steps", opt->steps, "Decision steps (default 75)");
+  cur->add_option("--steps", opt->steps, "Decision steps (default 75)")->check(AtLeast(1));
   cur->add_option("--seed", opt->seed, "Seed of the run")->capture_default_str();
   cur->add_option("--config", opt->config, "YAML file of the experiment config (flags override it)")->check(CLI::ExistingFile);
   cur->add_option("--evaldb", opt->evaldb, "Evaluation database folder (default: OUT/evaldb, recorded if absent)");
   cur->add_flag("--all-conditions", opt->all_conditions, "Run the 2x2 design (sgim|random x unbiased|biased) over --seeds seeds");
-  cur->add_option("--seeds", opt->seeds, "With --all-conditions: seeds per condition")->capture_default_str();
-  cur->add_option("--first-seed", opt->first_seed, "With --all-conditions: the first seed")->capture_default_str();
-  cur->add_option("--jobs", opt->jobs, "With --all-conditions: worker processes (default: one per core)");
+  cur->add_option("--seeds", opt->seeds, "With --all-conditions: seeds per condition")->check(AtLeast(1))->capture_default_str();
+  cur->add_option("--first-seed", opt->first_seed, "With --all-conditions: the first seed")->check(AtLeast(0))->capture_default_str();
+  cur->add_option("--jobs", opt->jobs, "With --all-conditions: worker processes (default: one per core)")->check(AtLeast(0));
   cur->add_option("--out", opt->out, "Output folder");
   cur->add_option("--resume", opt->resume, "Continue the run (or design) in this folder from its last completed step");
   cur->add_flag("--no-plots", opt->no_plots, "Do not render the PNG figures");

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "macsi/apps/commands.h"
+#include "macsi/apps/count_option.h"
 #include "macsi/apps/list_option.h"
 #include "macsi/common/error.h"
 #include "macsi/experiments/evaluation/push_validation.h"
@@ -30,10 +31,11 @@ void AddExperimentPushCommand(CLI::App& experiment) {
       "push", "Experiment III-A: the push-left study (each object pushed --trials times; displacement, view "
               "changes, views and rolling class measured by the robot's perception)");
   auto* objects = cmd->add_option("--objects", opt->objects, "all, or comma-separated object ids")->capture_default_str();
-  auto* trials = cmd->add_option("--trials", opt->trials, "Pushes per object (default 30)");
+  auto* trials = cmd->add_option("--trials", opt->trials, "Pushes per object (default 30)")->check(AtLeast(1));
   auto* seed = cmd->add_option("--seed", opt->seed, "Seed of the study")->capture_default_str();
   cmd->add_option("--jobs", opt->jobs, "Worker processes, one object each at a time (default: one per core; 1: "
-                                       "everything in this process)");
+                                       "everything in this process)")
+      ->check(AtLeast(0));
   cmd->add_option("--config", opt->config, "YAML file of the study's config (flags override it)")->check(CLI::ExistingFile);
   cmd->add_option("--out", opt->out, "Output folder")->required();
   cmd->add_flag("--resume", opt->resume, "Continue the study in --out, keeping the trials done");
