@@ -32,9 +32,7 @@ void CalibrationConfig::Read(YamlReader& r) {
   }
   r.Read("move_duration_s", &move_duration_s);
   r.Read("settle_s", &settle_s);
-  r.Allow("detector");  // a known key, present or not
-  if (r.Has("detector")) {
-    YamlReader d = r.Child("detector");
+  r.Section("detector", [&](YamlReader& d) {
     d.Read("hue_min", &detector.hue_min);
     d.Read("hue_max", &detector.hue_max);
     d.Read("saturation_min", &detector.saturation_min);
@@ -43,9 +41,7 @@ void CalibrationConfig::Read(YamlReader& r) {
     d.Read("min_pixels", &detector.min_pixels);
     d.Read("marker_radius_m", &detector.marker_radius_m);
     d.Finish();
-  } else {
-    r.Allow("detector");
-  }
+  });
   r.Finish();
   if (move_duration_s <= 0 || settle_s < 0) Fail(r.context(), ": durations must be positive");
 }

@@ -31,12 +31,7 @@ void ExecutorConfig::Read(YamlReader& r) {
   r.Read("home_duration_s", &home_duration_s);
   r.Read("until_contact_force_n", &until_contact_force_n);
   r.Read("step_timeout_margin_s", &step_timeout_margin_s);
-  if (r.Has("speech")) {
-    YamlReader s = r.Child("speech");
-    speech.Read(s);
-  } else {
-    r.Allow("speech");
-  }
+  r.Section("speech", [&](YamlReader& s) { speech.Read(s); });
   r.Finish();
   if (control_period_s <= 0 || contact_force_n <= 0 || tracking_tolerance_m <= 0 || reach_speed_m_s <= 0 ||
       min_motion_s <= 0 || home_duration_s <= 0 || step_timeout_margin_s <= 0)

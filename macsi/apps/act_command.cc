@@ -92,16 +92,8 @@ void AddActCommand(CLI::App& app) {
     action::ExecutorConfig exec_config;
     if (!opt->config.empty()) {
       YamlReader r(LoadYamlFile(opt->config), opt->config);
-      if (r.Has("body")) {
-        YamlReader b = r.Child("body");
-        body_config.Read(b);
-      }
-      if (r.Has("executor")) {
-        YamlReader e = r.Child("executor");
-        exec_config.Read(e);
-      }
-      r.Allow("body");
-      r.Allow("executor");
+      r.Section("body", [&](YamlReader& b) { body_config.Read(b); });
+      r.Section("executor", [&](YamlReader& e) { exec_config.Read(e); });
       r.Finish();
     }
     const action::ChainLibrary chains = action::ChainLibrary::Builtin();

@@ -42,15 +42,13 @@ int ConductorNodeMain(middleware::NodeContext& ctx) {
   r.Read("save_frames", &save_frames);
   r.Read("wait_s", &wait_s);
   experiments::CuriosityNodeNames names;
-  r.Allow("modules");  // a known key, present or not
-  if (r.Has("modules")) {
-    YamlReader m = r.Child("modules");
+  r.Section("modules", [&](YamlReader& m) {
     m.Read("sim", &names.sim);
     m.Read("perception", &names.perception);
     m.Read("curiosity", &names.curiosity);
     m.Read("memory", &names.memory);
     m.Finish();
-  }
+  });
   r.Finish();
   if (out.empty()) Fail(r.context(), ": out (the run folder) is required");
   if (!experiment.empty()) {

@@ -22,11 +22,7 @@ void CheckShare(double v, const std::string& context, const char* key) {
 void StrategySpec::Read(YamlReader& reader) {
   reader.Require("name", &name);
   reader.Read("cost", &cost);
-  if (reader.Has("parameters")) {
-    YamlReader params = reader.Child("parameters");
-    parameters.Read(params);
-  }
-  reader.Allow("parameters");
+  reader.Section("parameters", [&](YamlReader& params) { parameters.Read(params); });
   reader.Finish();
 }
 
@@ -103,11 +99,7 @@ void CuriosityConfig::Read(YamlReader& reader) {
     }
   }
   reader.Allow("strategies");
-  if (reader.Has("local_exploration")) {
-    YamlReader local = reader.Child("local_exploration");
-    local_exploration.Read(local);
-  }
-  reader.Allow("local_exploration");
+  reader.Section("local_exploration", [&](YamlReader& local) { local_exploration.Read(local); });
   reader.Finish();
   Validate(reader.context());
 }

@@ -30,9 +30,7 @@ namespace rtps = eprosima::fastrtps::rtps;
 
 void ReadParticipantConfig(YamlReader& r, ParticipantConfig* c) {
   r.Read("domain_id", &c->domain_id);
-  r.Allow("transport");  // a known key, present or not
-  if (r.Has("transport")) {
-    YamlReader t = r.Child("transport");
+  r.Section("transport", [&](YamlReader& t) {
     TransportConfig& tc = c->transport;
     t.Read("loopback_only", &tc.loopback_only);
     t.Read("interfaces", &tc.interfaces);
@@ -49,9 +47,7 @@ void ReadParticipantConfig(YamlReader& r, ParticipantConfig* c) {
     if (!(tc.lease_duration_s > 0) || !(tc.announcement_period_s > 0) ||
         tc.announcement_period_s >= tc.lease_duration_s)
       Fail(t.context(), ": need 0 < announcement_period_s < lease_duration_s");
-  } else {
-    r.Allow("transport");
-  }
+  });
   r.Finish();
   if (c->domain_id < 0 || c->domain_id > 232) Fail(r.context(), ": domain_id ", c->domain_id, " outside 0..232");
 }
