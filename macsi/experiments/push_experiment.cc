@@ -149,17 +149,25 @@ double WaitUntilStill(sim::World& world, const PushExperimentConfig& c) {
   return waited;
 }
 
-// The object's right edge (smallest y, robot frame) from the depth of its mask: a low
-// percentile of its visible points, so that a few noisy pixels do not move it.
-double RightEdgeY(const RgbdFrame& frame, const ObjectCandidate& o) {
-  std::vector<double> ys;
+// The robot-frame points of a candidate's visible surface (its masked pixels with depth).
+std::vector<Vec3> SurfacePoints(const RgbdFrame& frame, const ObjectCandidate& o) {
+  std::vector<Vec3> points;
   const CameraIntrinsics& k = frame.camera.intrinsics;
   for (int r = o.box.y; r < o.box.y + o.box.height; ++r) {
     const uint8_t* m = o.mask.ptr<uint8_t>(r);
     const float* z = frame.depth.ptr<float>(r);
     for (int c = o.box.x; c < o.box.x + o.box.width; ++c)
-      if (m[c] && z[c] > 0) ys.push_back((frame.camera.T_robot_camera * k.BackProject(c, r, z[c])).y());
+      if (m[c] && z[c] > 0) points.push_back(frame.camera.T_robot_camera * k.BackProject(c, r, z[c]));
   }
+  return points;
+}
+
+// The object's right edge (smallest y, robot frame) from its visible surface points: a low
+// percentile, so that a few noisy pixels do not move it.
+double RightEdgeY(const std::vector<Vec3>& points, const ObjectCandidate& o) {
+  std::vector<double> ys;
+  ys.reserve(points.size());
+  for (const Vec3& p : points) ys.push_back(p.y());
   if (ys.empty()) return o.centroid_robot.y();
   const size_t i = ys.size() / 50;
   std::nth_element(ys.begin(), ys.begin() + i, ys.end());
@@ -389,6 +397,20 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
       const appearance::LearnOutcome pre_view = model.Learn(AppearanceInputOf(pre.frame, *before), id);
       rec["pre"]["view"] = ViewJson(pre_view);
       if (pre.truth && pre.truth->visible_centroid) rec["pre"]["true_centroid"] = VecJson(*pre.truth->visible_centroid);
+      if (pre.truth) {  // validation only: the body frame's orientation, row-major
+        const Mat3 R = pre.truth->pose.linear();
+        rec["pre"]["true_orientation"] = {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)};
+      }
+      // the long axis the robot sees, to tell end-on pushes from pushes of the long side
+      const std::vector<Vec3> surface = SurfacePoints(pre.frame, *before);
+      if (const std::optional<TableAxis> axis = TableAxisOf(surface)) {
+        rec["pre"]["axis_to_push_deg"] = axis->to_push_deg;
+        rec["pre"]["elongation"] = axis->elongation;
+      }
+      if (pre.truth && pre.truth->axis) {
+        rec["pre"]["true_axis_to_push_deg"] = pre.truth->axis->to_push_deg;
+        rec["pre"]["true_elongation"] = pre.truth->axis->elongation;
+      }
 
       // the push: the right hand starts beside the object's perceived right edge
       action::ActionRequest req;
@@ -399,7 +421,7 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
       req.params["stroke"] = config.stroke_m;
       req.params["speed"] = config.speed_m_s;
       req.params["ramp"] = config.ramp_s;
-      req.params["gap"] = before->centroid_robot.y() - RightEdgeY(pre.frame, *before) + config.start_clearance_m;
+      req.params["gap"] = before->centroid_robot.y() - RightEdgeY(surface, *before) + config.start_clearance_m;
       const action::ActionOutcome outcome = robot.Execute(req, observer);
       rec["push"] = {{"success", outcome.success}, {"contact", outcome.push.contact},
                      {"travel_before_contact_m", outcome.push.travel_before_contact_m},
@@ -485,10 +507,23 @@ std::vector<PushMeasure> Measures(const json& trials) {
         m.true_rotation_deg = t.at("true_rotation_deg").get<double>();
         m.true_tilt_deg = t.at("true_tilt_deg").get<double>();
       }
+      if (t.contains("pre") && t["pre"].contains("axis_to_push_deg"))
+        m.axis = TableAxis{t["pre"]["axis_to_push_deg"].get<double>(), t["pre"]["elongation"].get<double>()};
+      if (t.contains("pre") && t["pre"].contains("true_axis_to_push_deg"))
+        m.true_axis =
+            TableAxis{t["pre"]["true_axis_to_push_deg"].get<double>(), t["pre"]["true_elongation"].get<double>()};
     }
     out.push_back(m);
   }
   return out;
+}
+
+json DirectionJson(const DirectionalRolling& d) {
+  auto half = [](const Quartiles& q) {
+    return json{{"pushes", q.n}, {"median_dy", q.median}, {"q1_dy", q.q1}, {"q3_dy", q.q3}};
+  };
+  return {{"along", half(d.along)}, {"across", half(d.across)}, {"round", d.round}, {"toppled", d.toppled},
+          {"rolling_class", RollingClassName(d.rolling)}, {"rolls_when_pushed", d.rolls_when_pushed}};
 }
 
 }  // namespace
@@ -525,17 +560,34 @@ json SummariseObjectTrials(const json& trials, const RollingThresholds& threshol
   // what the object truly did, to read the view changes against (validation only)
   j["true_rotation"] = {{"median_deg", s.true_rotation_median_deg}, {"turn_rate", s.true_turn_rate},
                         {"tilt_rate", s.true_tilt_rate}};
+  // the pushes that hit it end-on against those that hit its long side (perceived axis)
+  j["by_direction"] = DirectionJson(s.by_direction);
+  j["perceived_vs_true_axis_deg"] = {{"median", s.axis_error_deg}, {"n", s.axis_validated}};
   // per resting side the caregiver chose (how the rolling depends on it)
   std::map<std::string, json> by_side;
   for (const json& t : trials) by_side[t.value("side", "")].push_back(t);
   json sides = json::object();
+  // the class read by push direction: the most mobile over all pushes and over each resting side
+  // alone (a can "rolls along an axis when it lies on its side"); RollingClass runs from the most
+  // mobile class to the least
+  RollingClass by_direction = s.by_direction.rolling;
+  std::string when = s.by_direction.rolls_when_pushed, on_side;
   for (const auto& [side, ts] : by_side) {
     const PushSummary ss = SummarisePushes(Measures(ts), thresholds);
+    if (ss.by_direction.rolling < by_direction) {
+      by_direction = ss.by_direction.rolling;
+      when = ss.by_direction.rolls_when_pushed;
+      on_side = side;
+    }
     sides[side.empty() ? "unknown" : side] = {{"trials", ss.trials}, {"measured", ss.measured},
                                               {"median_dy", ss.dy.median}, {"view_change_rate", ss.view_change_rate},
-                                              {"rolling_class", RollingClassName(ss.rolling)}};
+                                              {"rolling_class", RollingClassName(ss.rolling)},
+                                              {"by_direction", DirectionJson(ss.by_direction)}};
   }
   j["by_side"] = sides;
+  j["rolling_class_by_direction"] = RollingClassName(by_direction);
+  j["rolls_when_pushed"] = when;  // "along" (end-on), "across" (long side) or empty
+  j["rolls_on_side"] = on_side;   // the resting side it rolls on, empty when over all its pushes
   return j;
 }
 
@@ -576,6 +628,21 @@ std::string Fixed(double v, int prec) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(prec) << v;
   return s.str();
+}
+
+// "rolls along an axis (on wheels, pushed end-on)" and the like, from an object's summary.
+std::string DirectionText(const json& s) {
+  std::string t = ClassText(s["rolling_class_by_direction"].get<std::string>());
+  const std::string when = s["rolls_when_pushed"].get<std::string>(), side = s["rolls_on_side"].get<std::string>();
+  std::vector<std::string> how;
+  if (!side.empty()) {
+    how.push_back(side);
+    std::replace(how.back().begin(), how.back().end(), '_', ' ');
+  }
+  if (when == "along") how.push_back("pushed end-on");
+  if (when == "across") how.push_back("pushed on its long side");
+  for (size_t i = 0; i < how.size(); ++i) t += (i == 0 ? " (" : ", ") + how[i];
+  return how.empty() ? t : t + ")";
 }
 
 }  // namespace
@@ -624,7 +691,8 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
   // objects.csv: one row per object
   std::ostringstream oc;
   oc << "object,name,trials,measured,median_dx,q1_dx,q3_dx,median_dy,q1_dy,q3_dy,median_dz,q1_dz,q3_dz,"
-        "view_change_rate,topple_rate,n_views,rolling_class,err_x_m,err_y_m,err_z_m\n";
+        "view_change_rate,topple_rate,n_views,rolling_class,err_x_m,err_y_m,err_z_m,pushes_along,median_dy_along,"
+        "pushes_across,median_dy_across,rolling_class_by_direction,rolls_when_pushed,rolls_on_side\n";
   for (const std::string& id : ids) {
     if (!objects.contains(id)) continue;
     const json& s = objects[id];
@@ -634,6 +702,10 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
     oc << "," << s["view_change_rate"].get<double>() << "," << s["topple_rate"].get<double>() << "," << s["n_views"]
        << "," << s["rolling_class"].get<std::string>();
     for (const char* a : {"x", "y", "z"}) oc << "," << s["perceived_vs_true_error_m"][a].get<double>();
+    const json& d = s["by_direction"];
+    oc << "," << d["along"]["pushes"] << "," << d["along"]["median_dy"].get<double>() << "," << d["across"]["pushes"]
+       << "," << d["across"]["median_dy"].get<double>() << "," << s["rolling_class_by_direction"].get<std::string>()
+       << "," << s["rolls_when_pushed"].get<std::string>() << "," << s["rolls_on_side"].get<std::string>();
     oc << "\n";
   }
   WriteFileAtomic(dir / "objects.csv", oc.str());
@@ -642,7 +714,7 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
   std::ostringstream tc;
   tc << "object,trial,side,measured,pre_x,pre_y,pre_z,post_x,post_y,post_z,dx,dy,dz,pre_view,post_view,"
         "view_changed,new_view,n_views,push_contact,push_reflex,true_dx,true_dy,true_dz,true_rotation_deg,"
-        "true_tilt_deg,note\n";
+        "true_tilt_deg,axis_to_push_deg,elongation,note\n";
   for (const json& t : all_trials) {
     auto v3 = [&](const json& p, const char* key) {
       std::string s;
@@ -659,7 +731,9 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
        << (post.contains("view") ? (post["view"]["new_view"].get<bool>() ? "1" : "0") : "") << "," << t["n_views"]
        << "," << (t.contains("push") ? (t["push"]["contact"].get<bool>() ? "1" : "0") : "") << ","
        << (t.contains("push") ? t["push"]["reflex"].get<std::string>() : "") << v3(t, "true_displacement") << ","
-       << num("true_rotation_deg") << "," << num("true_tilt_deg") << ",\""
+       << num("true_rotation_deg") << "," << num("true_tilt_deg") << ","
+       << (pre.contains("axis_to_push_deg") ? std::to_string(pre["axis_to_push_deg"].get<double>()) : "") << ","
+       << (pre.contains("elongation") ? std::to_string(pre["elongation"].get<double>()) : "") << ",\""
        << t.value("note", "") << "\"\n";
   }
   WriteFileAtomic(dir / "trials.csv", tc.str());
@@ -673,8 +747,8 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
      << "perceived visible-surface centroid between the still scenes before and after the push, robot frame "
         "(x forward, y left, z up; the paper's iCub frame has x backward and y right).\n\n";
   md << "| object | median Δx (m) | median Δy [q1, q3] (m) | median Δz (m) | main view changed | views | class "
-        "| paper: class | paper: view change | error vs truth x / y (mm) |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|\n";
+        "| class by push direction | paper: class | paper: view change | error vs truth x / y (mm) |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& id : ids) {
     if (!objects.contains(id)) continue;
     const json& s = objects[id];
@@ -683,7 +757,7 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
        << Fixed(s["median_dy"].get<double>(), 3) << " [" << Fixed(s["q1_dy"].get<double>(), 3) << ", "
        << Fixed(s["q3_dy"].get<double>(), 3) << "] | " << Fixed(s["median_dz"].get<double>(), 3) << " | "
        << Fixed(100 * s["view_change_rate"].get<double>(), 0) << " % | " << s["n_views"] << " | "
-       << ClassText(s["rolling_class"].get<std::string>()) << " | "
+       << ClassText(s["rolling_class"].get<std::string>()) << " | " << DirectionText(s) << " | "
        << (it != PaperFigures().end() ? it->second.rolling : "–") << " | "
        << (it != PaperFigures().end() ? it->second.view_change : "–") << " | "
        << Fixed(1000 * s["perceived_vs_true_error_m"]["x"].get<double>(), 1) << " / "
@@ -700,6 +774,18 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
         "y displacement > 0.3 m: spherical (rolls), 0.15–0.3 m: cylinder or wheels (rolls along an axis), "
         "otherwise does not roll. The paper gives the classes as a figure; the \"paper: class\" column is the "
         "class its discussion assigns to each shape.\n\n";
+  md << "The class by push direction reads the same thresholds on the pushes that did not topple the object "
+        "(|Δz| ≤ "
+     << kToppleDz
+     << " m), split by the long axis the robot perceives before each push (the principal direction of the "
+        "visible surface on the table, for footprints elongated by more than "
+     << kElongated << "): pushed end-on (within " << kAlongAxisDeg
+     << "° of the axis) or on its long side. An object rolls along an axis when one of the two directions has a "
+        "median above "
+     << config.rolling.axis_m << " m and the other does not (each with at least " << kMinPushesPerDirection
+     << " pushes), over all its pushes or on one resting side. With the caregiver's random yaw a toy car on its "
+        "wheels rolls only when pushed within about 35° of its length (about 40 % of the yaws), a lying can only "
+        "when pushed more than about 30° off its axis, so the median over all pushes hides the axis.\n\n";
   md << "Median y displacement per resting side the caregiver chose:\n\n";
   for (const std::string& id : ids) {
     if (!objects.contains(id)) continue;
@@ -724,7 +810,14 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
         "for validation only): median absolute error "
      << Fixed(1000 * result["perceived_vs_true_error_m"]["x"].get<double>(), 1) << " mm in x, "
      << Fixed(1000 * result["perceived_vs_true_error_m"]["y"].get<double>(), 1) << " mm in y over " << ex.size()
-     << " pushes.\n\n";
+     << " pushes.";
+  md << " Perceived vs true long axis (the same principal direction of the true visible surface), median "
+        "absolute difference of its angle to the push:";
+  for (const std::string& id : ids)
+    if (objects.contains(id) && objects[id]["perceived_vs_true_axis_deg"]["n"].get<int>() > 0)
+      md << " " << objects[id]["name"].get<std::string>() << " "
+         << Fixed(objects[id]["perceived_vs_true_axis_deg"]["median"].get<double>(), 1) << "°;";
+  md << "\n\n";
   md << "What the pushes truly did to each object, to read the view changes against (the object's true "
         "orientation before and after, for validation only): the share of pushes that turned it by more than "
      << kTurnDeg << "°, the share that tilted it by more than " << kTiltDeg
@@ -741,8 +834,9 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
      << Fixed(object_cpu, 0) << " s CPU in all); the paper's 420 pushes took 6–7 hours on the robot.\n\n";
   md << "![Fig. 9a](fig9a_displacement.png)\n\n![Fig. 9b](fig9b_views.png)\n\n![Fig. 13](fig13_rolling.png)\n\n";
   md << "Files: `result.json` (per object: quartiles of Δx, Δy, Δz, view_change_rate, n_views, rolling_class, "
-        "perceived_vs_true_error_m, by_side; config; wall time), `objects.csv` (one row per object), "
-        "`trials.csv` (one row per push, with the true displacement and rotation for validation), `objects/<id>/trials.json` "
+        "perceived_vs_true_error_m, by_side, by_direction, rolling_class_by_direction; config; wall time), `objects.csv` (one row per object), "
+        "`trials.csv` (one row per push, with the perceived axis and, for validation, the true displacement and "
+        "rotation), `objects/<id>/trials.json` "
         "(everything each push recorded).\n";
   WriteFileAtomic(dir / "report.md", md.str());
   return result;

@@ -104,6 +104,8 @@ struct TrueObjectLook {
   /// The true visible-surface centroid (robot frame, m); nullopt when none of the object is visible.
   std::optional<Vec3> visible_centroid;
   Pose pose = Pose::Identity();  ///< the object's root body frame in the robot frame
+  /// The long axis of the true visible surface, measured as perception measures its own.
+  std::optional<TableAxis> axis;
 };
 using TruthProbe = std::function<TrueObjectLook(const sim::World& world, const RgbdFrame& frame, const std::string& id)>;
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 namespace macsi::experiments {
 
 const char* RollingClassName(RollingClass c) {
@@ -41,10 +43,64 @@ Quartiles QuartilesOf(std::vector<double> v) {
   return q;
 }
 
+std::optional<TableAxis> TableAxisOf(const std::vector<Vec3>& points) {
+  if (points.size() < 3) return std::nullopt;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Vec3& p : points) mean += p.head<2>();
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const Vec3& p : points) {
+    const Eigen::Vector2d d = p.head<2>() - mean;
+    cov += d * d.transpose();
+  }
+  cov /= static_cast<double>(points.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);  // eigenvalues ascending
+  const double small = eig.eigenvalues()(0), large = eig.eigenvalues()(1);
+  if (!(large > 1e-12)) return std::nullopt;  // all one point (to a micrometre)
+  const Eigen::Vector2d axis = eig.eigenvectors().col(1);
+  TableAxis a;
+  a.to_push_deg = std::atan2(std::abs(axis.x()), std::abs(axis.y())) * 180.0 / M_PI;
+  a.elongation = std::sqrt(large / std::max(small, large * 1e-12));  // finite: it goes to JSON
+  return a;
+}
+
+namespace {
+
+DirectionalRolling SplitByDirection(const std::vector<PushMeasure>& pushes, const RollingThresholds& thresholds) {
+  DirectionalRolling d;
+  std::vector<double> kept, along, across;
+  for (const PushMeasure& p : pushes) {
+    if (!p.measured) continue;
+    if (std::abs(p.displacement.z()) > kToppleDz) {
+      ++d.toppled;
+      continue;
+    }
+    kept.push_back(p.displacement.y());
+    if (!p.axis || p.axis->elongation < kElongated) {
+      ++d.round;
+      continue;
+    }
+    (p.axis->to_push_deg < kAlongAxisDeg ? along : across).push_back(p.displacement.y());
+  }
+  d.along = QuartilesOf(along);
+  d.across = QuartilesOf(across);
+  d.rolling = ClassifyRolling(QuartilesOf(kept).median, thresholds);
+  if (d.rolling != RollingClass::kDoesNotRoll) return d;
+  auto rolls = [&](const Quartiles& q) { return q.n >= kMinPushesPerDirection && q.median > thresholds.axis_m; };
+  const bool a = rolls(d.along), c = rolls(d.across);
+  if (a != c) {
+    d.rolling = RollingClass::kRollsAlongAxis;
+    d.rolls_when_pushed = a ? "along" : "across";
+  }
+  return d;
+}
+
+}  // namespace
+
 PushSummary SummarisePushes(const std::vector<PushMeasure>& pushes, const RollingThresholds& thresholds) {
   PushSummary s;
   s.trials = static_cast<int>(pushes.size());
-  std::vector<double> dx, dy, dz, ex, ey, ez, rotation;
+  std::vector<double> dx, dy, dz, ex, ey, ez, rotation, axis_error;
   int changed = 0, toppled = 0, turned = 0, tilted = 0;
   for (const PushMeasure& p : pushes) {
     if (!p.measured) continue;
@@ -60,6 +116,8 @@ PushSummary SummarisePushes(const std::vector<PushMeasure>& pushes, const Rollin
       ey.push_back(e.y());
       ez.push_back(e.z());
     }
+    if (p.axis && p.true_axis && p.true_axis->elongation >= kElongated)
+      axis_error.push_back(std::abs(p.axis->to_push_deg - p.true_axis->to_push_deg));
     if (p.true_rotation_deg && p.true_tilt_deg) {
       rotation.push_back(*p.true_rotation_deg);
       turned += *p.true_rotation_deg > kTurnDeg;
@@ -74,6 +132,9 @@ PushSummary SummarisePushes(const std::vector<PushMeasure>& pushes, const Rollin
     s.topple_rate = static_cast<double>(toppled) / s.measured;
   }
   s.rolling = ClassifyRolling(s.dy.median, thresholds);
+  s.by_direction = SplitByDirection(pushes, thresholds);
+  s.axis_validated = static_cast<int>(axis_error.size());
+  if (!axis_error.empty()) s.axis_error_deg = QuartilesOf(axis_error).median;
   s.validated = static_cast<int>(ex.size());
   if (!ex.empty())
     s.perceived_vs_true_error = Vec3(QuartilesOf(ex).median, QuartilesOf(ey).median, QuartilesOf(ez).median);

@@ -1,7 +1,8 @@
 #pragma once
 /// Statistics of the push-left study (experiment III-A of Ivaldi et al. 2014, Fig. 9 and 13):
 /// quartiles of the displacements an object underwent, the share of pushes that changed its main
-/// view, and the "rolling" class read from the median displacement along the push (y).
+/// view, and the "rolling" class read from the median displacement along the push (y), over all
+/// pushes (the paper's rule) and split by the object's perceived long axis.
 ///
 /// Displacements are in the robot frame (x forward, y left, z up), metres.
 
@@ -13,7 +14,7 @@
 
 namespace macsi::experiments {
 
-/// The classes of the paper's Fig. 13.
+/// The classes of the paper's Fig. 13, from the most mobile to the least (the order is relied on).
 enum class RollingClass {
   kRollsFreely,     ///< median Δy above the free threshold: no preferred direction (spherical)
   kRollsAlongAxis,  ///< between the two thresholds: one favourable axis (cylinder, wheels)
@@ -40,6 +41,27 @@ struct Quartiles {
 };
 Quartiles QuartilesOf(std::vector<double> values);
 
+/// The long axis of an object's visible surface on the table, as the robot perceives it before a
+/// push: the principal direction of its points' x, y (robot frame), and how elongated they are.
+struct TableAxis {
+  /// The angle between the long axis and the push direction (+y), degrees in [0, 90]: 0 when the
+  /// hand pushes the object end-on, 90 when it pushes the object's long side.
+  double to_push_deg = 0;
+  /// sqrt(λ1 / λ2) of the points' 2 × 2 covariance, ≥ 1 (1: no preferred direction).
+  double elongation = 1;
+};
+/// The axis of a set of robot-frame points (their z ignored); nullopt for fewer than 3 points or
+/// points that are all one (their spread on the table below a micrometre).
+std::optional<TableAxis> TableAxisOf(const std::vector<Vec3>& points);
+
+/// Footprints this elongated (sqrt of the eigenvalue ratio) have an axis worth telling pushes
+/// apart by: a lying soda can is about 1.8, a toy car 2, a ball 1.
+inline constexpr double kElongated = 1.3;
+
+/// Pushes within this angle (degrees) of the object's long axis push it end-on ("along"); the
+/// others push its long side ("across").
+inline constexpr double kAlongAxisDeg = 45;
+
 /// What one push measured, as the summary needs it.
 struct PushMeasure {
   /// The object was perceived, alone, both before and after the push: the rest is meaningful.
@@ -50,7 +72,35 @@ struct PushMeasure {
   std::optional<Vec3> true_displacement;
   /// The object's true rotation over the push (RotationBetween), when the evaluation measured it.
   std::optional<double> true_rotation_deg, true_tilt_deg;
+  /// The perceived long axis before the push, when one was measured.
+  std::optional<TableAxis> axis;
+  /// The same measured on the true visible surface (segmentation render), when the evaluation did.
+  std::optional<TableAxis> true_axis;
 };
+
+/// The y displacement of the pushes that hit an elongated object end-on and of those that hit its
+/// long side (pushes that toppled it left out). The paper classes an object by the median over
+/// all its pushes (Fig. 13); with the caregiver's random yaw, an object that rolls along one axis
+/// only (a lying can rolls when its side is pushed, a toy car when its end is) rolls in only part
+/// of them, and that median tells little. Split by the direction perception sees, the favourable
+/// axis shows.
+struct DirectionalRolling {
+  Quartiles along, across;  ///< dy (m) of the measured pushes of an elongated footprint
+  int round = 0;            ///< measured pushes whose footprint was not elongated (or not measured)
+  /// Measured pushes left out because they toppled the object (|Δz| > kToppleDz): a toy knocked
+  /// over lands farther than it was pushed without having rolled.
+  int toppled = 0;
+  /// Over the pushes that did not topple it: rolls_freely when their median is above the free
+  /// threshold (no preferred direction needed); rolls_along_axis when it lies between the
+  /// thresholds, or when the median of one direction (≥ kMinPushesPerDirection pushes) exceeds
+  /// the axis threshold while the other's does not; does_not_roll otherwise.
+  RollingClass rolling = RollingClass::kDoesNotRoll;
+  /// "along" or "across": the direction in which it rolls, for rolls_along_axis from the split;
+  /// empty otherwise.
+  std::string rolls_when_pushed;
+};
+/// A direction needs this many measured pushes for its median to count.
+inline constexpr int kMinPushesPerDirection = 2;
 
 struct PushSummary {
   int trials = 0;    ///< pushes attempted
@@ -72,6 +122,12 @@ struct PushSummary {
   double true_rotation_median_deg = 0;
   double true_turn_rate = 0;
   double true_tilt_rate = 0;
+  /// The pushes split by the direction of the perceived long axis.
+  DirectionalRolling by_direction;
+  /// Median |perceived − true| angle of the long axis to the push, degrees, over the pushes whose
+  /// true footprint is elongated (kElongated), and their number (0: no ground truth recorded).
+  double axis_error_deg = 0;
+  int axis_validated = 0;
 };
 
 /// The rotation an object underwent between two orientations (its body frame in a fixed frame

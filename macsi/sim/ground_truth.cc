@@ -109,6 +109,19 @@ std::optional<Vec3> VisibleSurfaceCentroid(const RgbdFrame& frame, const cv::Mat
   return frame.camera.T_robot_camera * (sum / static_cast<double>(n));
 }
 
+std::vector<Vec3> VisibleSurfacePoints(const RgbdFrame& frame, const cv::Mat& seg, int index) {
+  MACSI_CHECK(seg.type() == CV_32S && seg.size() == frame.depth.size());
+  const CameraIntrinsics& k = frame.camera.intrinsics;
+  std::vector<Vec3> points;
+  for (int r = 0; r < seg.rows; ++r) {
+    const int* s = seg.ptr<int>(r);
+    const float* z = frame.depth.ptr<float>(r);
+    for (int c = 0; c < seg.cols; ++c)
+      if (s[c] == index && z[c] > 0) points.push_back(frame.camera.T_robot_camera * k.BackProject(c, r, z[c]));
+  }
+  return points;
+}
+
 double LowestPointAboveTable(const World& world, const std::string& id) {
   const mjModel* m = MujocoAccess::model(world);
   const mjData* d = MujocoAccess::data(world);

@@ -49,6 +49,10 @@ int ObjectIndex(const World& world, const std::string& id);
 /// the frame, pixels from the segmentation), or nullopt if no pixel with depth is visible.
 std::optional<Vec3> VisibleSurfaceCentroid(const RgbdFrame& frame, const cv::Mat& segmentation, int index);
 
+/// The points, in the robot frame, of the visible surface of object index in a frame (its pixels
+/// in the segmentation that have depth in the frame), in pixel order.
+std::vector<Vec3> VisibleSurfacePoints(const RgbdFrame& frame, const cv::Mat& segmentation, int index);
+
 /// The lowest point of each geom of an object above the table, metres (to detect lifting).
 double LowestPointAboveTable(const World& world, const std::string& id);
 

@@ -11,7 +11,14 @@ std::optional<Vec3> TrueVisibleCentroid(const sim::World& world, const RgbdFrame
 }
 
 TrueObjectLook TrueLookOf(const sim::World& world, const RgbdFrame& frame, const std::string& id) {
-  return {TrueVisibleCentroid(world, frame, id), sim::ground_truth::ObjectStateOf(world, id).pose};
+  namespace gt = sim::ground_truth;
+  const cv::Mat segmentation = gt::Segmentation(world, sim::kOverheadCamera);
+  const int index = gt::ObjectIndex(world, id);
+  TrueObjectLook look;
+  look.visible_centroid = gt::VisibleSurfaceCentroid(frame, segmentation, index);
+  look.pose = gt::ObjectStateOf(world, id).pose;
+  look.axis = TableAxisOf(gt::VisibleSurfacePoints(frame, segmentation, index));
+  return look;
 }
 
 }  // namespace macsi::experiments

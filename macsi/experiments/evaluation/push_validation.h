@@ -20,8 +20,8 @@ namespace macsi::experiments {
 /// nullopt when none of the object's pixels has depth.
 std::optional<Vec3> TrueVisibleCentroid(const sim::World& world, const RgbdFrame& frame, const std::string& id);
 
-/// The push-left study's TruthProbe: TrueVisibleCentroid and the true pose of the object's root
-/// body in the robot frame.
+/// The push-left study's TruthProbe: TrueVisibleCentroid, the true pose of the object's root body
+/// in the robot frame, and the long axis of the true visible surface (TableAxisOf its points).
 TrueObjectLook TrueLookOf(const sim::World& world, const RgbdFrame& frame, const std::string& id);
 
 }  // namespace macsi::experiments

@@ -73,7 +73,9 @@ def main():
 
     # Fig. 13: median y displacement with the rolling thresholds
     order = sorted(names, key=lambda n: objs[n]["median_dy"], reverse=True)
-    fig, ax = plt.subplots(figsize=(9, 4))
+    split = all("by_direction" in objs[n] for n in names)
+    fig, axes = plt.subplots(2 if split else 1, 1, figsize=(9, 8 if split else 4), squeeze=False)
+    ax = axes[0][0]
     ax.bar(range(len(order)), [objs[n]["median_dy"] for n in order],
            color=[CLASS_COLOURS.get(objs[n]["rolling_class"], "k") for n in order])
     # each resting side's median as a marker, named where that side rolls
@@ -101,6 +103,37 @@ def main():
     ax.set_title("The rolling property discovered by pushing (cf. paper Fig. 13)")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, axis="y")
+    if split:
+        # the pushes split by the long axis perception sees: end-on against the long side, on the
+        # resting side the object rolls on when it does (pushes that toppled it left out)
+        ax = axes[1][0]
+        unlabelled = {"along": "pushed end-on", "across": "pushed on its long side", "round": "no long axis"}
+        for x, n in enumerate(order):
+            o = objs[n]
+            side = o.get("rolls_on_side", "")
+            d = o["by_side"][side]["by_direction"] if side else o["by_direction"]
+            cls = o.get("rolling_class_by_direction", "does_not_roll")
+            if d["along"]["pushes"] + d["across"]["pushes"] == 0:
+                ax.bar(x, o["median_dy"], width=0.5, color=CLASS_COLOURS.get(cls, "k"), edgecolor="k", lw=0.5,
+                       alpha=0.6, label=unlabelled.pop("round", None))
+                continue
+            for dx, key, hatch in ((-0.2, "along", ""), (0.2, "across", "//")):
+                if d[key]["pushes"] == 0:
+                    continue
+                ax.bar(x + dx, d[key]["median_dy"], width=0.4, color=CLASS_COLOURS.get(cls, "k"), hatch=hatch,
+                       edgecolor="k", lw=0.5,
+                       label=unlabelled.pop(key, None))
+            if side:
+                ax.annotate(side.replace("_", " "), (x, max(d["along"]["median_dy"], d["across"]["median_dy"])),
+                            textcoords="offset points", xytext=(0, 3), ha="center", fontsize=7)
+        ax.axhline(0.30, color="#d62728", ls="--", lw=1)
+        ax.axhline(0.15, color="#ff7f0e", ls="--", lw=1)
+        ax.set_xticks(range(len(order)))
+        ax.set_xticklabels([objs[n].get("name", n) for n in order], rotation=45, ha="right", fontsize=8)
+        ax.set_ylabel("median Δy (m)")
+        ax.set_title("By the direction of the perceived long axis (colour: the class it gives)", fontsize=10)
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3, axis="y")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "fig13_rolling.png"), dpi=120)
     plt.close(fig)

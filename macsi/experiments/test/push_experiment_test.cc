@@ -91,6 +91,14 @@ TEST_F(PushExperimentTest, TwoRunsAgreeAndTheResultsHoldWhatTheFiguresRead) {
   // the validation records what the object truly did: the box slid on the face it lay on
   EXPECT_EQ(a["objects"]["green_box"]["true_rotation"]["tilt_rate"], 0.0);
   EXPECT_LT(a["objects"]["green_box"]["true_rotation"]["median_deg"].get<double>(), 30.0);
+  // the long axis the robot perceives before a push is the true visible surface's
+  const json& box = a["objects"]["green_box"];
+  EXPECT_EQ(box["perceived_vs_true_axis_deg"]["n"], 2);
+  EXPECT_LT(box["perceived_vs_true_axis_deg"]["median"].get<double>(), 5.0);
+  for (const char* k : {"by_direction", "rolling_class_by_direction", "rolls_when_pushed", "rolls_on_side"})
+    EXPECT_TRUE(box.contains(k)) << k;
+  EXPECT_EQ(box["rolling_class_by_direction"], "does_not_roll");
+  EXPECT_EQ(a["objects"]["blue_ball"]["rolling_class_by_direction"], "rolls_freely");
   EXPECT_TRUE(a.contains("wall_s"));
   EXPECT_EQ(a["config"]["stroke_m"], c.stroke_m);
 

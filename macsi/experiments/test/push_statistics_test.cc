@@ -1,5 +1,7 @@
 #include "macsi/experiments/push_statistics.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -84,6 +86,96 @@ TEST(PushStatisticsTest, RotationSeparatesATurnOnTheSpotFromAChangeOfSide) {
   EXPECT_DOUBLE_EQ(s.true_tilt_rate, 1.0 / 3);
 }
 
+// Points of a w × l rectangle on the table whose long side makes `yaw` with +x.
+std::vector<Vec3> Rectangle(double l, double w, double yaw) {
+  const Eigen::Matrix2d R = Eigen::Rotation2Dd(yaw).toRotationMatrix();
+  std::vector<Vec3> points;
+  for (double u = -l / 2; u <= l / 2 + 1e-9; u += l / 20)
+    for (double v = -w / 2; v <= w / 2 + 1e-9; v += w / 10) {
+      const Eigen::Vector2d p = R * Eigen::Vector2d(u, v) + Eigen::Vector2d(0.4, -0.1);
+      points.emplace_back(p.x(), p.y(), 0.02 + 0.1 * u);  // z does not count
+    }
+  return points;
+}
+
+TEST(PushStatisticsTest, TableAxisIsTheLongSideAgainstThePushDirection) {
+  // long side along +x: the push (+y) hits it on its long side
+  const std::optional<TableAxis> side = TableAxisOf(Rectangle(0.16, 0.07, 0));
+  ASSERT_TRUE(side);
+  EXPECT_NEAR(side->to_push_deg, 90, 1e-6);
+  EXPECT_NEAR(side->elongation, 0.16 / 0.07, 0.1);
+  // long side along y: pushed end-on, whichever way it faces
+  EXPECT_NEAR(TableAxisOf(Rectangle(0.16, 0.07, M_PI / 2))->to_push_deg, 0, 1e-6);
+  EXPECT_NEAR(TableAxisOf(Rectangle(0.16, 0.07, -M_PI / 2))->to_push_deg, 0, 1e-6);
+  EXPECT_NEAR(TableAxisOf(Rectangle(0.16, 0.07, M_PI / 6))->to_push_deg, 60, 1e-6);
+  EXPECT_NEAR(TableAxisOf(Rectangle(0.16, 0.07, M_PI - M_PI / 6))->to_push_deg, 60, 1e-6);
+  // a square has no preferred direction
+  EXPECT_NEAR(TableAxisOf(Rectangle(0.1, 0.1, 0.4))->elongation, 1, 0.06);  // the grid's spacing differs
+  // a line is as elongated as it gets, and still finite
+  const std::optional<TableAxis> line = TableAxisOf({Vec3(0, 0, 0), Vec3(0, 0.1, 0), Vec3(0, 0.2, 0)});
+  ASSERT_TRUE(line);
+  EXPECT_NEAR(line->to_push_deg, 0, 1e-6);
+  EXPECT_TRUE(std::isfinite(line->elongation));
+  EXPECT_GT(line->elongation, 1e3);
+  EXPECT_FALSE(TableAxisOf({Vec3(0, 0, 0), Vec3(0, 0, 1)}));
+  EXPECT_FALSE(TableAxisOf({Vec3(0.1, 0.2, 0), Vec3(0.1, 0.2, 0), Vec3(0.1, 0.2, 0.3)}));
+}
+
+PushMeasure Push(double dy, double axis_to_push_deg, double elongation = 2, double dz = 0) {
+  PushMeasure p;
+  p.measured = true;
+  p.displacement = Vec3(0, dy, dz);
+  p.axis = TableAxis{axis_to_push_deg, elongation};
+  return p;
+}
+
+TEST(PushStatisticsTest, ADirectionThatRollsShowsTheAxisTheMedianHides) {
+  // a toy car: rolls 0.22 m pushed end-on (a third of the yaws), slides 0.09 m pushed on its side
+  std::vector<PushMeasure> car;
+  for (int i = 0; i < 4; ++i) car.push_back(Push(0.22, 10 + 5 * i));
+  for (int i = 0; i < 8; ++i) car.push_back(Push(0.09, 50 + 5 * i));
+  const PushSummary s = SummarisePushes(car);
+  EXPECT_EQ(s.rolling, RollingClass::kDoesNotRoll);  // the paper's median rule
+  EXPECT_EQ(s.by_direction.along.n, 4);
+  EXPECT_EQ(s.by_direction.across.n, 8);
+  EXPECT_DOUBLE_EQ(s.by_direction.along.median, 0.22);
+  EXPECT_EQ(s.by_direction.rolling, RollingClass::kRollsAlongAxis);
+  EXPECT_EQ(s.by_direction.rolls_when_pushed, "along");
+
+  // a lying can rolls when its side is pushed
+  std::vector<PushMeasure> can = {Push(0.09, 5), Push(0.09, 20), Push(0.09, 30), Push(0.2, 60), Push(0.19, 80)};
+  EXPECT_EQ(SummarisePushes(can).by_direction.rolls_when_pushed, "across");
+
+  // a box slides either way
+  std::vector<PushMeasure> box = {Push(0.08, 5), Push(0.09, 20), Push(0.08, 60), Push(0.07, 80)};
+  EXPECT_EQ(SummarisePushes(box).by_direction.rolling, RollingClass::kDoesNotRoll);
+
+  // one push is not a direction
+  std::vector<PushMeasure> once = {Push(0.3, 5), Push(0.08, 60), Push(0.08, 70), Push(0.08, 80)};
+  EXPECT_EQ(SummarisePushes(once).by_direction.rolling, RollingClass::kDoesNotRoll);
+
+  // a ball: no axis, and the median alone says it rolls freely
+  std::vector<PushMeasure> ball = {Push(0.4, 10, 1.05), Push(0.38, 70, 1.1), Push(0.45, 40, 1.0)};
+  const DirectionalRolling b = SummarisePushes(ball).by_direction;
+  EXPECT_EQ(b.rolling, RollingClass::kRollsFreely);
+  EXPECT_EQ(b.round, 3);
+  EXPECT_EQ(b.along.n + b.across.n, 0);
+}
+
+TEST(PushStatisticsTest, APushThatToppledTheObjectIsNotRolling) {
+  // a standing toy knocked over on its side lands 0.17 m away and 5 cm lower: not rolling
+  std::vector<PushMeasure> p = {Push(0.08, 10), Push(0.07, 20), Push(0.17, 60, 2, -0.05), Push(0.18, 70, 2, -0.06),
+                                Push(0.08, 80)};
+  const DirectionalRolling d = SummarisePushes(p).by_direction;
+  EXPECT_EQ(d.toppled, 2);
+  EXPECT_EQ(d.across.n, 1);
+  EXPECT_EQ(d.rolling, RollingClass::kDoesNotRoll);
+  // a push without a perceived axis counts as round
+  PushMeasure no_axis = Push(0.1, 0);
+  no_axis.axis.reset();
+  EXPECT_EQ(SummarisePushes({no_axis}).by_direction.round, 1);
+}
+
 TEST(PushStatisticsTest, ObjectSummaryHasTheKeysThePlotsRead) {
   nlohmann::json trials = nlohmann::json::array();
   for (int i = 0; i < 3; ++i)
@@ -104,6 +196,31 @@ TEST(PushStatisticsTest, ObjectSummaryHasTheKeysThePlotsRead) {
   EXPECT_DOUBLE_EQ(s["by_side"]["upright"]["median_dy"].get<double>(), 0.2);
   EXPECT_EQ(s["by_side"]["upright"]["trials"], 3);
   EXPECT_EQ(s["by_side"]["lying"]["measured"], 1);
+  // no perceived axis recorded: the class by direction falls back on the median of each side
+  EXPECT_EQ(s["by_direction"]["round"], 3);
+  EXPECT_EQ(s["rolling_class_by_direction"], "rolls_along_axis");
+  EXPECT_EQ(s["rolls_when_pushed"], "");
+}
+
+TEST(PushStatisticsTest, ObjectRollsAlongAnAxisOnTheSideWhereItDoes) {
+  // a toy car: on its wheels it rolls when pushed end-on, on its roof it slides either way
+  nlohmann::json trials = nlohmann::json::array();
+  auto add = [&](const char* side, double dy, double axis) {
+    trials.push_back({{"trial", trials.size() + 1}, {"side", side}, {"measured", true},
+                      {"displacement", {0.0, dy, 0.0}}, {"view_changed", false}, {"n_views", 1},
+                      {"pre", {{"axis_to_push_deg", axis}, {"elongation", 2.0}}}});
+  };
+  for (double a : {5, 15, 25}) add("on_wheels", 0.22, a);
+  for (double a : {55, 70, 80, 85}) add("on_wheels", 0.09, a);
+  for (double a : {5, 10, 20, 30, 40, 60, 70, 80}) add("upside_down", 0.08, a);
+  const nlohmann::json s = SummariseObjectTrials(trials, {});
+  EXPECT_EQ(s["rolling_class"], "does_not_roll");
+  EXPECT_EQ(s["by_direction"]["along"]["pushes"], 8);
+  EXPECT_EQ(s["by_direction"]["rolling_class"], "does_not_roll");  // over both sides it slides
+  EXPECT_EQ(s["by_side"]["on_wheels"]["by_direction"]["rolling_class"], "rolls_along_axis");
+  EXPECT_EQ(s["rolling_class_by_direction"], "rolls_along_axis");
+  EXPECT_EQ(s["rolls_when_pushed"], "along");
+  EXPECT_EQ(s["rolls_on_side"], "on_wheels");
 }
 
 }  // namespace
