@@ -5,8 +5,8 @@
 #   macsi_experiments_loop        the experiment loops, wiring the modules in-process
 macsi_cc_library(
   NAME experiments
-  HDRS progress.h parallel.h run_files.h still_scene.h
-  SRCS progress.cc parallel.cc run_files.cc still_scene.cc
+  HDRS progress.h parallel.h run_files.h still_scene.h table_axis.h
+  SRCS progress.cc parallel.cc run_files.cc still_scene.cc table_axis.cc
   DEPS macsi::common macsi::perception_motion macsi::perception_appearance
 )
 target_compile_definitions(macsi_experiments PRIVATE MACSI_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")
@@ -20,7 +20,7 @@ macsi_cc_library(
 
 macsi_cc_test(
   NAME experiments_test
-  SRCS test/metrics_test.cc
+  SRCS test/metrics_test.cc test/table_axis_test.cc
   DEPS macsi::experiments macsi::experiments_evaluation
 )
 

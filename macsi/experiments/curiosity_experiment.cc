@@ -17,6 +17,7 @@
 #include "macsi/experiments/curiosity_modules.h"
 #include "macsi/experiments/progress.h"
 #include "macsi/experiments/run_files.h"
+#include "macsi/experiments/table_axis.h"
 #include "macsi/memory/episodic_memory.h"
 #include "macsi/perception/appearance/appearance_model.h"
 #include "macsi/sim/world.h"
@@ -355,6 +356,8 @@ json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const Cu
         req.params["stroke"] = choice.parameters.Continuous("stroke");
       } else {
         req.type = "throw";
+        // the pads close across the object's long axis as the robot sees it on the table
+        req.params["yaw"] = GraspYawAcross(TableAxisOf(SurfacePoints(pre_frame, *target)));
         req.params["drop_height"] = choice.parameters.Continuous("drop_height");
         req.params["release_tilt"] = choice.parameters.Continuous("release_tilt");
         req.params["release_forward"] = kThrowReleaseForward;

@@ -149,19 +149,6 @@ double WaitUntilStill(sim::World& world, const PushExperimentConfig& c) {
   return waited;
 }
 
-// The robot-frame points of a candidate's visible surface (its masked pixels with depth).
-std::vector<Vec3> SurfacePoints(const RgbdFrame& frame, const ObjectCandidate& o) {
-  std::vector<Vec3> points;
-  const CameraIntrinsics& k = frame.camera.intrinsics;
-  for (int r = o.box.y; r < o.box.y + o.box.height; ++r) {
-    const uint8_t* m = o.mask.ptr<uint8_t>(r);
-    const float* z = frame.depth.ptr<float>(r);
-    for (int c = o.box.x; c < o.box.x + o.box.width; ++c)
-      if (m[c] && z[c] > 0) points.push_back(frame.camera.T_robot_camera * k.BackProject(c, r, z[c]));
-  }
-  return points;
-}
-
 // The object's right edge (smallest y, robot frame) from its visible surface points: a low
 // percentile, so that a few noisy pixels do not move it.
 double RightEdgeY(const std::vector<Vec3>& points, const ObjectCandidate& o) {
@@ -508,10 +495,12 @@ std::vector<PushMeasure> Measures(const json& trials) {
         m.true_tilt_deg = t.at("true_tilt_deg").get<double>();
       }
       if (t.contains("pre") && t["pre"].contains("axis_to_push_deg"))
-        m.axis = TableAxis{t["pre"]["axis_to_push_deg"].get<double>(), t["pre"]["elongation"].get<double>()};
+        m.axis = TableAxis{.to_push_deg = t["pre"]["axis_to_push_deg"].get<double>(),
+                           .elongation = t["pre"]["elongation"].get<double>()};
       if (t.contains("pre") && t["pre"].contains("true_axis_to_push_deg"))
         m.true_axis =
-            TableAxis{t["pre"]["true_axis_to_push_deg"].get<double>(), t["pre"]["true_elongation"].get<double>()};
+            TableAxis{.to_push_deg = t["pre"]["true_axis_to_push_deg"].get<double>(),
+                      .elongation = t["pre"]["true_elongation"].get<double>()};
     }
     out.push_back(m);
   }

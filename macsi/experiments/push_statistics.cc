@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Eigenvalues>
-
 namespace macsi::experiments {
 
 const char* RollingClassName(RollingClass c) {
@@ -41,27 +39,6 @@ Quartiles QuartilesOf(std::vector<double> v) {
   q.median = at(0.5);
   q.q3 = at(0.75);
   return q;
-}
-
-std::optional<TableAxis> TableAxisOf(const std::vector<Vec3>& points) {
-  if (points.size() < 3) return std::nullopt;
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const Vec3& p : points) mean += p.head<2>();
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const Vec3& p : points) {
-    const Eigen::Vector2d d = p.head<2>() - mean;
-    cov += d * d.transpose();
-  }
-  cov /= static_cast<double>(points.size());
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);  // eigenvalues ascending
-  const double small = eig.eigenvalues()(0), large = eig.eigenvalues()(1);
-  if (!(large > 1e-12)) return std::nullopt;  // all one point (to a micrometre)
-  const Eigen::Vector2d axis = eig.eigenvectors().col(1);
-  TableAxis a;
-  a.to_push_deg = std::atan2(std::abs(axis.x()), std::abs(axis.y())) * 180.0 / M_PI;
-  a.elongation = std::sqrt(large / std::max(small, large * 1e-12));  // finite: it goes to JSON
-  return a;
 }
 
 namespace {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "macsi/common/geometry.h"
+#include "macsi/experiments/table_axis.h"
 
 namespace macsi::experiments {
 
@@ -40,23 +41,6 @@ struct Quartiles {
   int n = 0;
 };
 Quartiles QuartilesOf(std::vector<double> values);
-
-/// The long axis of an object's visible surface on the table, as the robot perceives it before a
-/// push: the principal direction of its points' x, y (robot frame), and how elongated they are.
-struct TableAxis {
-  /// The angle between the long axis and the push direction (+y), degrees in [0, 90]: 0 when the
-  /// hand pushes the object end-on, 90 when it pushes the object's long side.
-  double to_push_deg = 0;
-  /// sqrt(λ1 / λ2) of the points' 2 × 2 covariance, ≥ 1 (1: no preferred direction).
-  double elongation = 1;
-};
-/// The axis of a set of robot-frame points (their z ignored); nullopt for fewer than 3 points or
-/// points that are all one (their spread on the table below a micrometre).
-std::optional<TableAxis> TableAxisOf(const std::vector<Vec3>& points);
-
-/// Footprints this elongated (sqrt of the eigenvalue ratio) have an axis worth telling pushes
-/// apart by: a lying soda can is about 1.8, a toy car 2, a ball 1.
-inline constexpr double kElongated = 1.3;
 
 /// Pushes within this angle (degrees) of the object's long axis push it end-on ("along"); the
 /// others push its long side ("across").

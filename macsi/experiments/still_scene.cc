@@ -124,6 +124,18 @@ cv::Mat DrawStillScene(const RgbdFrame& frame, const StillScene& scene) {
   return vis;
 }
 
+std::vector<Vec3> SurfacePoints(const RgbdFrame& frame, const ObjectCandidate& o) {
+  std::vector<Vec3> points;
+  const CameraIntrinsics& k = frame.camera.intrinsics;
+  for (int r = o.box.y; r < o.box.y + o.box.height; ++r) {
+    const uint8_t* m = o.mask.ptr<uint8_t>(r);
+    const float* z = frame.depth.ptr<float>(r);
+    for (int c = o.box.x; c < o.box.x + o.box.width; ++c)
+      if (m[c] && z[c] > 0) points.push_back(frame.camera.T_robot_camera * k.BackProject(c, r, z[c]));
+  }
+  return points;
+}
+
 appearance::AppearanceInput AppearanceInputOf(const RgbdFrame& frame, const ObjectCandidate& object) {
   appearance::AppearanceInput in;
   in.bgr = frame.bgr;

@@ -61,6 +61,10 @@ StillScene ObserveStillScene(const RgbdFrame& frame, const Proprioception* propr
 /// The frame with the candidates drawn (boxes, mask outlines, centroids), for humans.
 cv::Mat DrawStillScene(const RgbdFrame& frame, const StillScene& scene);
 
+/// The robot-frame points of a candidate's visible surface: its masked pixels with depth, in
+/// pixel order.
+std::vector<Vec3> SurfacePoints(const RgbdFrame& frame, const ObjectCandidate& object);
+
 /// The appearance module's input for a candidate: the frame's colour and depth with its mask.
 appearance::AppearanceInput AppearanceInputOf(const RgbdFrame& frame, const ObjectCandidate& object);
 
