@@ -74,7 +74,9 @@ struct CuriosityExperimentConfig {
   /// The strategies' parameter spaces used when the config gives none: push side and stroke
   /// (0.04-0.12 m), throw drop height (0.06-0.2 m) and release tilt (0-1.4 rad: the hand turns
   /// about its closing axis before letting go, and beyond about 1 rad the object lands on
-  /// another side), which change to ask of the caregiver (show, manipulate).
+  /// another side), which change to ask of the caregiver (show, manipulate). The throw's grasp
+  /// yaw is no parameter: the pads close across the object's perceived long axis
+  /// (GraspYawAcross in macsi/experiments/table_axis.h).
   static std::vector<curiosity::StrategySpec> DefaultStrategies();
   static appearance::AppearanceConfig DefaultAppearance();
   void Validate() const;
