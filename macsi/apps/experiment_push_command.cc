@@ -29,7 +29,8 @@ void AddExperimentPushCommand(CLI::App& experiment) {
   auto opt = std::make_shared<Options>();
   auto* cmd = experiment.add_subcommand(
       "push", "Experiment III-A: the push-left study (each object pushed --trials times; displacement, view "
-              "changes, views and rolling class measured by the robot's perception)");
+              "changes, views and rolling class measured by the robot's perception; the class also by push "
+              "direction against the object's perceived long axis)");
   auto* objects = cmd->add_option("--objects", opt->objects, "all, or comma-separated object ids")->capture_default_str();
   auto* trials = cmd->add_option("--trials", opt->trials, "Pushes per object (default 30)")->check(AtLeast(1));
   auto* seed = cmd->add_option("--seed", opt->seed, "Seed of the study")->capture_default_str();
