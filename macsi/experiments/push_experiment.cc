@@ -494,13 +494,15 @@ std::vector<PushMeasure> Measures(const json& trials) {
         m.true_rotation_deg = t.at("true_rotation_deg").get<double>();
         m.true_tilt_deg = t.at("true_tilt_deg").get<double>();
       }
-      if (t.contains("pre") && t["pre"].contains("axis_to_push_deg"))
-        m.axis = TableAxis{.to_push_deg = t["pre"]["axis_to_push_deg"].get<double>(),
-                           .elongation = t["pre"]["elongation"].get<double>()};
-      if (t.contains("pre") && t["pre"].contains("true_axis_to_push_deg"))
-        m.true_axis =
-            TableAxis{.to_push_deg = t["pre"]["true_axis_to_push_deg"].get<double>(),
-                      .elongation = t["pre"]["true_elongation"].get<double>()};
+      // the axis recorded at pre under prefix "" (perceived) or "true_" (validation)
+      auto axis = [&](const std::string& prefix) -> std::optional<TableAxis> {
+        const json pre = t.value("pre", json::object());
+        if (!pre.contains(prefix + "axis_to_push_deg")) return std::nullopt;
+        return TableAxis{.to_push_deg = pre[prefix + "axis_to_push_deg"].get<double>(),
+                         .elongation = pre[prefix + "elongation"].get<double>()};
+      };
+      m.axis = axis("");
+      m.true_axis = axis("true_");
     }
     out.push_back(m);
   }

@@ -91,34 +91,38 @@ cv::Mat OwnerSegmentation(const World& world, const std::string& camera) {
   return seg;
 }
 
-std::optional<Vec3> VisibleSurfaceCentroid(const RgbdFrame& frame, const cv::Mat& seg, int index) {
+namespace {
+
+// Calls visit(camera-frame point) for each pixel of object index in the segmentation that has
+// depth in the frame, in pixel order.
+template <typename Visit>
+void ForEachVisiblePoint(const RgbdFrame& frame, const cv::Mat& seg, int index, Visit visit) {
   MACSI_CHECK(seg.type() == CV_32S && seg.size() == frame.depth.size());
   const CameraIntrinsics& k = frame.camera.intrinsics;
-  Vec3 sum = Vec3::Zero();
-  long n = 0;
   for (int r = 0; r < seg.rows; ++r) {
     const int* s = seg.ptr<int>(r);
     const float* z = frame.depth.ptr<float>(r);
-    for (int c = 0; c < seg.cols; ++c) {
-      if (s[c] != index || !(z[c] > 0)) continue;
-      sum += k.BackProject(c, r, z[c]);
-      ++n;
-    }
+    for (int c = 0; c < seg.cols; ++c)
+      if (s[c] == index && z[c] > 0) visit(k.BackProject(c, r, z[c]));
   }
+}
+
+}  // namespace
+
+std::optional<Vec3> VisibleSurfaceCentroid(const RgbdFrame& frame, const cv::Mat& seg, int index) {
+  Vec3 sum = Vec3::Zero();
+  long n = 0;
+  ForEachVisiblePoint(frame, seg, index, [&](const Vec3& p) {
+    sum += p;
+    ++n;
+  });
   if (n == 0) return std::nullopt;
   return frame.camera.T_robot_camera * (sum / static_cast<double>(n));
 }
 
 std::vector<Vec3> VisibleSurfacePoints(const RgbdFrame& frame, const cv::Mat& seg, int index) {
-  MACSI_CHECK(seg.type() == CV_32S && seg.size() == frame.depth.size());
-  const CameraIntrinsics& k = frame.camera.intrinsics;
   std::vector<Vec3> points;
-  for (int r = 0; r < seg.rows; ++r) {
-    const int* s = seg.ptr<int>(r);
-    const float* z = frame.depth.ptr<float>(r);
-    for (int c = 0; c < seg.cols; ++c)
-      if (s[c] == index && z[c] > 0) points.push_back(frame.camera.T_robot_camera * k.BackProject(c, r, z[c]));
-  }
+  ForEachVisiblePoint(frame, seg, index, [&](const Vec3& p) { points.push_back(frame.camera.T_robot_camera * p); });
   return points;
 }
 

@@ -4,12 +4,6 @@
 
 namespace macsi::experiments {
 
-std::optional<Vec3> TrueVisibleCentroid(const sim::World& world, const RgbdFrame& frame, const std::string& id) {
-  namespace gt = sim::ground_truth;
-  const cv::Mat segmentation = gt::Segmentation(world, sim::kOverheadCamera);
-  return gt::VisibleSurfaceCentroid(frame, segmentation, gt::ObjectIndex(world, id));
-}
-
 TrueObjectLook TrueLookOf(const sim::World& world, const RgbdFrame& frame, const std::string& id) {
   namespace gt = sim::ground_truth;
   const cv::Mat segmentation = gt::Segmentation(world, sim::kOverheadCamera);

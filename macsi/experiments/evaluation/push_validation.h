@@ -15,13 +15,11 @@
 
 namespace macsi::experiments {
 
-/// The true visible-surface centroid (robot frame, m) of object id in frame, a frame of the
-/// overhead camera rendered from the world's current state (no simulated time between the two);
-/// nullopt when none of the object's pixels has depth.
-std::optional<Vec3> TrueVisibleCentroid(const sim::World& world, const RgbdFrame& frame, const std::string& id);
-
-/// The push-left study's TruthProbe: TrueVisibleCentroid, the true pose of the object's root body
-/// in the robot frame, and the long axis of the true visible surface (TableAxisOf its points).
+/// The push-left study's TruthProbe, for object id in frame, a frame of the overhead camera
+/// rendered from the world's current state (no simulated time between the two): the true
+/// visible-surface centroid (robot frame, m; nullopt when none of the object's pixels has depth),
+/// the true pose of the object's root body in the robot frame, and the long axis of the true
+/// visible surface (TableAxisOf its points).
 TrueObjectLook TrueLookOf(const sim::World& world, const RgbdFrame& frame, const std::string& id);
 
 }  // namespace macsi::experiments
