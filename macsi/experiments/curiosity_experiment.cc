@@ -1,5 +1,6 @@
 #include "macsi/experiments/curiosity_experiment.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -41,6 +42,7 @@ std::vector<curiosity::StrategySpec> CuriosityExperimentConfig::DefaultStrategie
     if (spec.name == "push") {
       spec.parameters.discrete.push_back({"side", {"left", "right"}});
       spec.parameters.continuous.push_back({"stroke", 0.04, 0.12});
+      spec.parameters.continuous.push_back({"push_level", 0.4, 1.1});
     } else if (spec.name == "take_lift_throw") {
       spec.parameters.continuous.push_back({"drop_height", 0.06, 0.2});
       spec.parameters.continuous.push_back({"release_tilt", 0.0, 1.4});
@@ -157,6 +159,10 @@ const char* ActorOf(const std::string& strategy) { return strategy == "ask_human
 // object is let go of clear of the robot's torso, which it would otherwise hide in the image
 // when it lands near the robot on a tall side (the cubes on end).
 constexpr double kThrowReleaseForward = 0.06;
+
+// m, the lowest height of a push stroke's grasp point: the closed hand, a vertical paddle, then
+// clears the table by about 1.5 cm.
+constexpr double kMinPushHeight = 0.04;
 
 std::vector<curiosity::RankedLabel> Ranked(const appearance::Recognition& rec, bool probability) {
   std::vector<curiosity::RankedLabel> out;
@@ -354,6 +360,9 @@ json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const Cu
       if (strategy == "push") {
         req.type = choice.parameters.Discrete("side") == "left" ? "push_left" : "push_right";
         req.params["stroke"] = choice.parameters.Continuous("stroke");
+        // the hand pushes at a share of the height the robot sees the object stand: low, it
+        // slides it; high, above its centre of mass, it can tip it over onto another side
+        req.params["push_height"] = std::max(kMinPushHeight, choice.parameters.Continuous("push_level") * target->height_m);
       } else {
         req.type = "throw";
         // the pads close across the object's long axis as the robot sees it on the table

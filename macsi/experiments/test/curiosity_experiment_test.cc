@@ -76,8 +76,8 @@ TEST(CuriosityExperimentConfigTest, CompetenceLikelihoodIsProbabilityOrCosine) {
 TEST(CuriosityExperimentConfigTest, StrategiesMustCarryTheParametersTheLoopReads) {
   const std::string head =
       "curiosity:\n  strategies:\n"
-      "    - {name: push, cost: 1, parameters: {continuous: [{name: stroke, min: 0.04, max: 0.12}], "
-      "discrete: [{name: side, values: [left, right]}]}}\n"
+      "    - {name: push, cost: 1, parameters: {continuous: [{name: stroke, min: 0.04, max: 0.12}, "
+      "{name: push_level, min: 0.4, max: 1.1}], discrete: [{name: side, values: [left, right]}]}}\n"
       "    - {name: ask_human, cost: 2, parameters: {discrete: [{name: request, values: [show]}]}}\n";
   const std::string with_tilt =
       "    - {name: take_lift_throw, cost: 1.5, parameters: {continuous: [{name: drop_height, min: 0.06, max: 0.2}, "
