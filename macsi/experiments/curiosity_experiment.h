@@ -73,11 +73,12 @@ struct CuriosityExperimentConfig {
 
   /// The strategies' parameter spaces used when the config gives none: push side, stroke
   /// (0.04-0.12 m) and level (0.4-1.1: the hand pushes at that share of the object's perceived
-  /// height, at least 0.04 m above the table; high, it can tip a standing object over), throw drop height (0.06-0.2 m) and release tilt (0-1.4 rad: the hand turns
-  /// about its closing axis before letting go, and beyond about 1 rad the object lands on
-  /// another side), which change to ask of the caregiver (show, manipulate). The throw's grasp
-  /// yaw is no parameter: the pads close across the object's perceived long axis
-  /// (GraspYawAcross in macsi/experiments/table_axis.h).
+  /// height, at least 0.04 m above the table; high, it can tip a standing object over), throw
+  /// drop height (0.06-0.2 m) and release tilt (0-1.4 rad: the hand turns about its closing
+  /// axis before letting go, and beyond about 1 rad the object lands on another side), which
+  /// change to ask of the caregiver (show, manipulate). The throw's grasp yaw is no parameter:
+  /// the pads close across the object's perceived long axis (GraspYawAcross in
+  /// macsi/experiments/table_axis.h).
   static std::vector<curiosity::StrategySpec> DefaultStrategies();
   static appearance::AppearanceConfig DefaultAppearance();
   void Validate() const;

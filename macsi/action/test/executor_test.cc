@@ -223,6 +223,34 @@ TEST(ExecutorTest, ThrowWithAReleaseTiltLandsTheObjectOnAnotherSide) {
   EXPECT_GE(changed[1], 3 * thrown[1] / 4) << "throws with a tilt that changed the side";
 }
 
+TEST(ExecutorTest, APushHighOnTheStandingCubesTipsThemOverAndALowOneSlidesThem) {
+  // the patchwork of cubes standing on its long edge (0.10 m tall at its top cube): pushed at
+  // the default 0.045 m it slides on that edge; pushed at its full height it falls onto a flat
+  // face, the one away from the hand, whichever side the push comes from
+  struct Case {
+    const char* type;
+    double y, height;
+    bool tips;
+  };
+  for (const Case& c : {Case{"push_left", -0.08, 0.045, false}, Case{"push_left", -0.08, 0.10, true},
+                        Case{"push_right", 0.08, 0.10, true}}) {
+    Rig rig(OneObject("cubes", 0.41, c.y, M_PI));
+    rig.world->StepFor(0.5);
+    const Vec3 up_before = UpInObject(*rig.world, "cubes");
+    ActionRequest r = Request(c.type, rig.Target("cubes"));
+    r.params["push_height"] = c.height;
+    const ActionOutcome o = rig.executor->Execute(r);
+    rig.world->StepFor(2.0);
+    EXPECT_TRUE(o.push.contact) << c.type << " at " << c.height;
+    const double turned = std::acos(std::clamp(up_before.dot(UpInObject(*rig.world, "cubes")), -1.0, 1.0));
+    if (c.tips) {
+      EXPECT_NEAR(turned, M_PI / 2, 0.3) << c.type << " at " << c.height << " m should tip the cubes onto a face";
+    } else {
+      EXPECT_LT(turned, 0.3) << c.type << " at " << c.height << " m should slide the cubes on their edge";
+    }
+  }
+}
+
 TEST(ExecutorTest, UnreachableTargetSaysSoInBoundedTime) {
   Rig rig(OneObject("green_box", 0.34, -0.06));
   for (const Vec3& far : {Vec3(0.9, -0.1, 0.05), Vec3(0.3, -0.7, 0.1), Vec3(0.3, 0.0, 0.9)}) {
