@@ -168,6 +168,8 @@ json AggregateCuriosityDesign(const fs::path& dir) {
   agg["paired"] = {
       {"sgim_minus_random_final_unbiased", paired("sgim_unbiased", "random_unbiased", final_correct)},
       {"sgim_minus_random_final_biased", paired("sgim_biased", "random_biased", final_correct)},
+      {"sgim_minus_random_curve_unbiased", paired("sgim_unbiased", "random_unbiased", CurveMean)},
+      {"sgim_minus_random_curve_biased", paired("sgim_biased", "random_biased", CurveMean)},
       {"sgim_take_lift_throw_biased_minus_unbiased", paired("sgim_biased", "sgim_unbiased", tlt)},
       {"sgim_curve_unbiased_minus_biased", paired("sgim_unbiased", "sgim_biased", CurveMean)},
       {"random_curve_unbiased_minus_biased", paired("random_unbiased", "random_biased", CurveMean)},

@@ -157,6 +157,7 @@ TEST_F(CuriosityExperimentTest, DesignAggregatesRunsIntoPairedDifferences) {
   EXPECT_EQ(agg["conditions"]["sgim_unbiased"]["seeds"], 1);
   EXPECT_TRUE(agg["conditions"]["sgim_unbiased"]["final_f_measure"].contains("gray_dog"));
   EXPECT_EQ(agg["paired"]["sgim_minus_random_final_unbiased"]["n"], 1);
+  EXPECT_EQ(agg["paired"]["sgim_minus_random_curve_unbiased"]["n"], 1);
   EXPECT_TRUE(agg["paired"]["sgim_minus_random_final_biased"].is_null());
   EXPECT_TRUE(fs::exists(*root_ / "design" / "report.md"));
 }
