@@ -225,8 +225,8 @@ TEST(ExecutorTest, ThrowWithAReleaseTiltLandsTheObjectOnAnotherSide) {
 
 TEST(ExecutorTest, APushHighOnTheStandingCubesTipsThemOverAndALowOneSlidesThem) {
   // the patchwork of cubes standing on its long edge (0.10 m tall at its top cube): pushed at
-  // the default 0.045 m it slides on that edge; pushed at its full height it falls onto a flat
-  // face, the one away from the hand, whichever side the push comes from
+  // the default 0.045 m it slides on that edge; pushed at its full height, from either side, it
+  // falls onto a flat face
   struct Case {
     const char* type;
     double y, height;
