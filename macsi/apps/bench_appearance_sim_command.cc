@@ -3,6 +3,8 @@
 // robot's still-scene perception; learned from --train views per object, one object at a time,
 // then recognised on --test new views. Prints the benchmark's JSON (accuracy, macro F1, per
 // object F1, times, dictionary figures).
+// `macsi bench appearance-stability`: how well a view just learned matches the same object
+// slid, turned or on another side (experiments::MeasureViewStability).
 #include <cstdio>
 #include <sstream>
 
@@ -16,6 +18,7 @@
 #include "macsi/common/file_io.h"
 #include "macsi/experiments/curiosity_experiment.h"
 #include "macsi/experiments/rendered_views.h"
+#include "macsi/perception/appearance/appearance_config.h"
 #include "macsi/sim/catalogue.h"
 
 namespace macsi::apps {
@@ -61,6 +64,41 @@ void AddBenchAppearanceSim(CLI::App& bench) {
     j["test_views_per_object"] = opt->views.test;
     j["seed"] = opt->views.seed;
     j["renders_without_object"] = views.redrawn;
+    const std::string text = j.dump(2);
+    if (!opt->out.empty()) WriteFileAtomic(opt->out, text + "\n");
+    std::printf("%s\n", text.c_str());
+  });
+}
+
+void AddBenchAppearanceStability(CLI::App& bench) {
+  struct Options {
+    std::string objects, out, config;
+    experiments::ViewStabilityConfig stability;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = bench.add_subcommand(
+      "appearance-stability",
+      "Likelihood of a just-learned view after the object is rendered again, slid, turned or laid on another side");
+  cmd->add_option("--objects", opt->objects,
+                  "Comma-separated toy ids (default: the five of experiment III-B)");
+  cmd->add_option("--bases", opt->stability.bases, "Base poses per object")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", opt->stability.seed, "Seed of the poses and the depth noise")->capture_default_str();
+  cmd->add_option("--config", opt->config, "Appearance config YAML (default: the module's defaults)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", opt->out, "Also write the JSON to this file");
+  cmd->footer(
+      "Each base pose (random place, heading, resting side) is learned as the only view of a fresh appearance model "
+      "(default configuration, or --config) and recognised after each change: 'again' (same pose, new depth noise), moved by "
+      "5, 20 and 80 mm, turned by 5, 15, 30 and 90 degrees, and every other resting side. Prints per change the "
+      "likelihood's quartiles and the share at or above the new-view thresholds 0.07 (III-B), 0.10 (III-A) and "
+      "0.25 (the default).");
+  cmd->callback([opt] {
+    const sim::ObjectCatalogue catalogue = sim::ObjectCatalogue::LoadToys(sim::DefaultAssetDir());
+    const std::vector<std::string> ids = opt->objects.empty() ? sim::ExperimentIIIBObjects() : SplitList(opt->objects);
+    spdlog::info("{} base poses of {} objects", opt->stability.bases, ids.size());
+    const nlohmann::json j = experiments::MeasureViewStability(
+        catalogue, ids, opt->stability, experiments::HomeHandPositions(body::MujocoBodyConfig{}),
+        opt->config.empty() ? appearance::AppearanceConfig{} : appearance::LoadAppearanceConfig(opt->config));
     const std::string text = j.dump(2);
     if (!opt->out.empty()) WriteFileAtomic(opt->out, text + "\n");
     std::printf("%s\n", text.c_str());

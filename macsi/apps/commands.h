@@ -42,6 +42,7 @@ void AddRecordCommand(CLI::App& app);
 void AddBenchSim(CLI::App& bench);
 void AddBenchActions(CLI::App& bench);
 void AddBenchAppearanceSim(CLI::App& bench);
+void AddBenchAppearanceStability(CLI::App& bench);
 void AddBenchCaregiver(CLI::App& bench);
 void AddBenchPerceptionMotion(CLI::App& bench);
 void AddBenchMiddleware(CLI::App& bench);

@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   macsi::apps::AddBenchSim(*bench);
   macsi::apps::AddBenchActions(*bench);
   macsi::apps::AddBenchAppearanceSim(*bench);
+  macsi::apps::AddBenchAppearanceStability(*bench);
   macsi::apps::AddBenchCaregiver(*bench);
   macsi::apps::AddBenchPerceptionMotion(*bench);
   macsi::apps::AddBenchMiddleware(*bench);

@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
+#include <optional>
 
 #include "macsi/common/error.h"
 #include "macsi/common/random.h"
+#include "macsi/experiments/push_statistics.h"
+#include "macsi/perception/appearance/appearance_model.h"
 #include "macsi/sim/world.h"
 
 namespace macsi::experiments {
@@ -59,6 +63,127 @@ RenderedViews RenderObjectViews(const sim::ObjectCatalogue& catalogue, const std
       out.samples.push_back(std::move(s));
     }
   }
+  return out;
+}
+
+namespace {
+
+// The object alone at placement p, seen and cut out by still-scene perception; nullopt when
+// perception finds no object.
+std::optional<appearance::AppearanceInput> Look(const sim::ObjectCatalogue& catalogue, const sim::ObjectPlacement& p,
+                                                uint64_t noise_seed, const std::vector<Vec3>& home_hands,
+                                                const StillSceneConfig& still) {
+  sim::SceneSpec scene;
+  scene.seed = noise_seed;
+  scene.objects.push_back(p);
+  auto world = sim::World::Create(scene, catalogue);
+  const RgbdFrame frame = world->Render(sim::kOverheadCamera);
+  const StillScene seen = ObserveStillScene(frame, nullptr, home_hands, still);
+  const ObjectCandidate* obj = seen.largest();
+  if (!obj) return std::nullopt;
+  return AppearanceInputOf(frame, *obj);
+}
+
+std::string Fixed(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
+
+nlohmann::json MeasureViewStability(const sim::ObjectCatalogue& catalogue, const std::vector<std::string>& ids,
+                                    const ViewStabilityConfig& config, const std::vector<Vec3>& home_hands,
+                                    const appearance::AppearanceConfig& appearance) {
+  if (config.bases < 1) Fail("view stability: bases must be at least 1");
+  if (!(config.x_min < config.x_max && config.y_min < config.y_max)) Fail("view stability: empty placement region");
+  for (const std::string& id : ids) catalogue.Get(id);  // unknown ids fail before any rendering
+
+  std::vector<std::string> changes = {"again"};
+  for (double d : config.moves_m) changes.push_back("moved_" + Fixed(d * 1000) + "mm");
+  for (double a : config.turns_deg) changes.push_back("turned_" + Fixed(a) + "deg");
+  changes.push_back("other_side");
+
+  std::map<std::string, std::vector<double>> all;                              // by change
+  std::map<std::string, std::map<std::string, std::vector<double>>> by_object;  // by object, change
+  int not_seen = 0;
+  for (const std::string& id : ids) {
+    const sim::ObjectSpec& spec = catalogue.Get(id);
+    Rng rng = Rng::Stream(config.seed, "view_stability/" + id);
+    for (int b = 0; b < config.bases; ++b) {
+      sim::ObjectPlacement base;
+      base.id = id;
+      base.position = Vec2(rng.Uniform(config.x_min, config.x_max), rng.Uniform(config.y_min, config.y_max));
+      base.yaw_rad = rng.Uniform(-M_PI, M_PI);
+      const int side = rng.UniformInt(static_cast<int>(spec.sides.size()));
+      base.side = spec.sides[side].name;
+      const std::optional<appearance::AppearanceInput> first =
+          Look(catalogue, base, rng.NextU64(), home_hands, config.still);
+      if (!first) {
+        ++not_seen;
+        continue;
+      }
+      appearance::AppearanceModel model(appearance);
+      if (!model.Learn(*first, id).learned) {
+        ++not_seen;
+        continue;
+      }
+      auto score = [&](const std::string& change, const sim::ObjectPlacement& p) {
+        const std::optional<appearance::AppearanceInput> seen = Look(catalogue, p, rng.NextU64(), home_hands, config.still);
+        if (!seen) {
+          ++not_seen;
+          return;
+        }
+        const double l = model.Recognize(*seen).BestLikelihood();
+        all[change].push_back(l);
+        by_object[id][change].push_back(l);
+      };
+      score("again", base);
+      for (size_t i = 0; i < config.moves_m.size(); ++i) {
+        // a direction that keeps the object in the region (the last one tried otherwise)
+        sim::ObjectPlacement p = base;
+        for (int attempt = 0; attempt < 16; ++attempt) {
+          const double dir = rng.Uniform(-M_PI, M_PI);
+          p.position = *base.position + config.moves_m[i] * Vec2(std::cos(dir), std::sin(dir));
+          if (p.position->x() >= config.x_min && p.position->x() <= config.x_max &&
+              p.position->y() >= config.y_min && p.position->y() <= config.y_max)
+            break;
+        }
+        score(changes[1 + i], p);
+      }
+      for (size_t i = 0; i < config.turns_deg.size(); ++i) {
+        sim::ObjectPlacement p = base;
+        p.yaw_rad += (rng.Uniform() < 0.5 ? -1 : 1) * config.turns_deg[i] * M_PI / 180;
+        score(changes[1 + config.moves_m.size() + i], p);
+      }
+      for (int s = 0; s < static_cast<int>(spec.sides.size()); ++s) {
+        if (s == side) continue;
+        sim::ObjectPlacement p = base;
+        p.side = spec.sides[s].name;
+        score("other_side", p);
+      }
+    }
+  }
+
+  nlohmann::json out;
+  out["objects"] = ids;
+  out["bases_per_object"] = config.bases;
+  out["seed"] = config.seed;
+  out["changes"] = nlohmann::json::array();
+  for (const std::string& c : changes) {
+    const std::vector<double>& v = all[c];
+    const Quartiles q = QuartilesOf(v);
+    nlohmann::json shares;
+    for (double t : {0.07, 0.10, 0.25}) {
+      const auto n = std::count_if(v.begin(), v.end(), [t](double l) { return l >= t; });
+      shares[Fixed(t)] = v.empty() ? 0.0 : static_cast<double>(n) / v.size();
+    }
+    out["changes"].push_back({{"change", c}, {"n", q.n}, {"q1", q.q1}, {"median", q.median}, {"q3", q.q3},
+                              {"share_at_or_above", shares}});
+  }
+  for (const auto& [id, per] : by_object)
+    for (const auto& [c, v] : per) out["per_object"][id][c] = QuartilesOf(v).median;
+  out["not_seen"] = not_seen;
   return out;
 }
 

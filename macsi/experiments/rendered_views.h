@@ -8,8 +8,11 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "macsi/common/geometry.h"
 #include "macsi/experiments/still_scene.h"
+#include "macsi/perception/appearance/appearance_config.h"
 #include "macsi/perception/appearance/object_dataset.h"
 #include "macsi/sim/catalogue.h"
 
@@ -35,5 +38,33 @@ struct RenderedViews {
 /// unknown id or when an object is never found in 5 tries.
 RenderedViews RenderObjectViews(const sim::ObjectCatalogue& catalogue, const std::vector<std::string>& ids,
                                 const RenderedViewsConfig& config, const std::vector<Vec3>& home_hands);
+
+/// How well a view the appearance model has just learned matches the same object after the
+/// small pose changes a push makes, against a change of resting side: the noise under the
+/// experiments' new-view thresholds (recognition.new_view_likelihood: 0.10 in III-A, 0.07 in
+/// III-B, 0.25 by default). For each base pose (a random place, heading and resting side) the
+/// object is rendered and cut out by still-scene perception, learned into a fresh model as its
+/// only view, and recognised after each change:
+///  - `again`: the same pose rendered again (another depth-noise draw, so another mask);
+///  - `moved_<d>mm`: slid by d along a random direction on the table, same heading;
+///  - `turned_<a>deg`: turned by a about the vertical, same place;
+///  - `other_side`: each other resting side, same place and heading.
+struct ViewStabilityConfig {
+  int bases = 5;  ///< base poses per object
+  uint64_t seed = 1;
+  std::vector<double> moves_m = {0.005, 0.02, 0.08};
+  std::vector<double> turns_deg = {5, 15, 30, 90};
+  /// Where the base poses are drawn (robot frame, m); moves stay inside.
+  double x_min = 0.32, x_max = 0.45, y_min = -0.15, y_max = 0.15;
+  StillSceneConfig still;
+};
+
+/// Runs the measurement; JSON: `changes` (per change, in the order above: the likelihood's
+/// quartiles over every object and base, and the share at or above 0.07, 0.10 and 0.25),
+/// `per_object` (per object and change, the median likelihood), `not_seen` (renders perception
+/// found no object in, left out). Deterministic for a seed. Throws macsi::Error on an unknown id.
+nlohmann::json MeasureViewStability(const sim::ObjectCatalogue& catalogue, const std::vector<std::string>& ids,
+                                    const ViewStabilityConfig& config, const std::vector<Vec3>& home_hands,
+                                    const appearance::AppearanceConfig& appearance);
 
 }  // namespace macsi::experiments

@@ -28,5 +28,31 @@ TEST(RenderedViewsTest, TheFiveObjectsAreRecognisedInNewViews) {
   EXPECT_THROW(RenderObjectViews(catalogue, {"unicorn"}, config, {}), Error);
 }
 
+TEST(ViewStabilityTest, AViewMatchesItsOwnPoseBetterThanAnotherSideAndTheRunRepeats) {
+  const sim::ObjectCatalogue catalogue = sim::ObjectCatalogue::LoadToys(sim::DefaultAssetDir());
+  ViewStabilityConfig config;
+  config.bases = 2;
+  config.moves_m = {0.02};
+  config.turns_deg = {30};
+  const auto hands = HomeHandPositions(body::MujocoBodyConfig{});
+  const nlohmann::json j = MeasureViewStability(catalogue, {"red_bear"}, config, hands, appearance::AppearanceConfig{});
+  ASSERT_EQ(j.at("changes").size(), 4u);
+  EXPECT_EQ(j["changes"][0]["change"], "again");
+  EXPECT_EQ(j["changes"][1]["change"], "moved_20mm");
+  EXPECT_EQ(j["changes"][2]["change"], "turned_30deg");
+  EXPECT_EQ(j["changes"][3]["change"], "other_side");
+  for (const auto& c : j["changes"]) {
+    EXPECT_EQ(c["n"], 2) << c.dump();  // the bear has two resting sides: one other side per base
+    EXPECT_GE(c["q1"].get<double>(), 0.0);
+    EXPECT_LE(c["q3"].get<double>(), 1.0);
+  }
+  EXPECT_GT(j["changes"][0]["median"].get<double>(), j["changes"][3]["median"].get<double>());
+  EXPECT_EQ(j, MeasureViewStability(catalogue, {"red_bear"}, config, hands, appearance::AppearanceConfig{}));
+  config.bases = 0;
+  EXPECT_THROW(MeasureViewStability(catalogue, {"red_bear"}, config, hands, {}), Error);
+  config.bases = 1;
+  EXPECT_THROW(MeasureViewStability(catalogue, {"unicorn"}, config, hands, {}), Error);
+}
+
 }  // namespace
 }  // namespace macsi::experiments

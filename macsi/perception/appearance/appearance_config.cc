@@ -17,6 +17,8 @@ void VisitCrop(CropConfig& c, V& v) {
   v("margin_px", c.margin_px);
   v("mask_dilation_px", c.mask_dilation_px);
   v("max_depth_deviation_m", c.max_depth_deviation_m);
+  v("scale_steps_per_octave", c.scale_steps_per_octave);
+  v("pixel_lattice", c.pixel_lattice);
 }
 template <typename V>
 void VisitKeypoints(KeypointConfig& c, V& v) {
@@ -187,6 +189,7 @@ void AppearanceConfig::Validate() const {
   Positive("mid.max_pair_distance_scale", mid.max_pair_distance_scale);
   AtLeast("mid.angle_bins", mid.angle_bins, 1);
   AtLeast("mid.orientation_bins", mid.orientation_bins, 1);
+  AtLeast("crop.scale_steps_per_octave", crop.scale_steps_per_octave, 0);
   AtLeast("mid.distance_bins", mid.distance_bins, 1);
   AtLeast("mid.colour_direction_bins", mid.colour_direction_bins, 1);
   AtLeast("recognition.query_words", recognition.query_words, 1);

@@ -30,6 +30,12 @@ struct CropConfig {
   /// With depth, mask pixels farther than this from the mask's median depth are dropped (the
   /// background seen through a loose mask), metres; 0 disables.
   double max_depth_deviation_m = 0.2;
+  /// The rescaling factor is rounded to this many steps per octave (0: exact), so that the
+  /// mask's bounding box changing by a pixel or two does not resample the crop.
+  int scale_steps_per_octave = 0;
+  /// When enlarging, the crop is a window of the whole image resampled on one pixel lattice, so
+  /// the same image gives the same crop pixels wherever the box starts.
+  bool pixel_lattice = false;
 };
 
 /// Keypoints (the paper's SURF points; SIFT by default here).

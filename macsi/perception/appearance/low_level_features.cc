@@ -56,12 +56,14 @@ cv::Mat UnpackBits(const cv::Mat& binary) {
   return out;
 }
 
+// Where the crop lies in the input image: crop pixel (cx, cy) sits at input position
+// origin + (c + 0.5) / scale - 0.5.
 struct CropFrame {
-  cv::Rect roi;      // in the input image
-  double scale = 1;  // crop pixels per input pixel
+  cv::Point2d origin;  // input position of the crop's corner, pixels
+  double scale = 1;    // crop pixels per input pixel
   cv::Point2f ToImage(float cx, float cy) const {
-    return {static_cast<float>(roi.x + (cx + 0.5) / scale - 0.5),
-            static_cast<float>(roi.y + (cy + 0.5) / scale - 0.5)};
+    return {static_cast<float>(origin.x + (cx + 0.5) / scale - 0.5),
+            static_cast<float>(origin.y + (cy + 0.5) / scale - 0.5)};
   }
 };
 
@@ -208,16 +210,35 @@ LowLevelFeatures ExtractLowLevelFeatures(const AppearanceInput& input, const App
   const int margin = config.crop.margin_px;
   const cv::Rect roi = (box + cv::Size(2 * margin, 2 * margin) - cv::Point(margin, margin)) &
                        cv::Rect(0, 0, image.cols, image.rows);
-  CropFrame frame{roi, static_cast<double>(config.crop.size_px) / std::max(roi.width, roi.height)};
-  const cv::Size crop_size(std::max(1, static_cast<int>(std::lround(roi.width * frame.scale))),
-                           std::max(1, static_cast<int>(std::lround(roi.height * frame.scale))));
-  cv::Mat bgr = image.channels() == 3 ? image(roi) : cv::Mat();
-  if (image.channels() == 1) cv::cvtColor(image(roi), bgr, cv::COLOR_GRAY2BGR);
+  double scale = static_cast<double>(config.crop.size_px) / std::max(roi.width, roi.height);
+  if (config.crop.scale_steps_per_octave > 0) {
+    const double q = config.crop.scale_steps_per_octave;
+    scale = std::exp2(std::round(std::log2(scale) * q) / q);
+  }
+  cv::Mat bgr = image;
+  if (image.channels() == 1) cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
   cv::Mat crop_bgr, crop_mask, grey;
-  const int interp = frame.scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR;
-  if (crop_size == roi.size()) crop_bgr = bgr.clone();
-  else cv::resize(bgr, crop_bgr, crop_size, 0, 0, interp);
-  cv::resize(mask(roi), crop_mask, crop_size, 0, 0, cv::INTER_NEAREST);
+  CropFrame frame;
+  frame.scale = scale;
+  if (config.crop.pixel_lattice && scale >= 1) {
+    // the crop is a window of the whole image resampled at this scale: the same scene gives the
+    // same crop pixels whatever the mask's exact bounding box
+    const int u0 = static_cast<int>(std::floor(roi.x * scale)), v0 = static_cast<int>(std::floor(roi.y * scale));
+    const int u1 = static_cast<int>(std::ceil(roi.br().x * scale)), v1 = static_cast<int>(std::ceil(roi.br().y * scale));
+    const cv::Size crop_size(std::max(1, u1 - u0), std::max(1, v1 - v0));
+    frame.origin = {u0 / scale, v0 / scale};
+    const cv::Matx23d to_crop(scale, 0, 0.5 * scale - 0.5 - u0, 0, scale, 0.5 * scale - 0.5 - v0);
+    cv::warpAffine(bgr, crop_bgr, to_crop, crop_size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::warpAffine(mask, crop_mask, to_crop, crop_size, cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(0));
+  } else {
+    frame.origin = {static_cast<double>(roi.x), static_cast<double>(roi.y)};
+    const cv::Size crop_size(std::max(1, static_cast<int>(std::lround(roi.width * scale))),
+                             std::max(1, static_cast<int>(std::lround(roi.height * scale))));
+    const int interp = scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR;
+    if (crop_size == roi.size()) crop_bgr = bgr(roi).clone();
+    else cv::resize(bgr(roi), crop_bgr, crop_size, 0, 0, interp);
+    cv::resize(mask(roi), crop_mask, crop_size, 0, 0, cv::INTER_NEAREST);
+  }
   cv::cvtColor(crop_bgr, grey, cv::COLOR_BGR2GRAY);
 
   cv::Mat detect_mask = crop_mask;

@@ -1,5 +1,7 @@
 #include "macsi/perception/appearance/low_level_features.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
@@ -59,6 +61,54 @@ TEST(LowLevelFeaturesTest, CropIsScaleNormalised) {
     EXPECT_LE(k.x, 438.f);
     EXPECT_GE(k.y, 190.f);
     EXPECT_LE(k.y, 338.f);
+  }
+}
+
+// Share of a's keypoints that b has at the same image position (within 0.05 px) and orientation.
+double SharedKeypoints(const LowLevelFeatures& a, const LowLevelFeatures& b) {
+  int same = 0;
+  for (const Keypoint& ka : a.keypoints)
+    for (const Keypoint& kb : b.keypoints)
+      if (std::hypot(ka.x - kb.x, ka.y - kb.y) < 0.05 && std::abs(ka.angle - kb.angle) < 1e-3) {
+        ++same;
+        break;
+      }
+  return a.keypoints.empty() ? 0.0 : static_cast<double>(same) / a.keypoints.size();
+}
+
+TEST(LowLevelFeaturesTest, OnOnePixelLatticeAMaskOnePixelWiderGivesTheSameKeypoints) {
+  // a small object (as the overhead sensor sees a toy) is enlarged about 2.7 times; its mask
+  // grows by a pixel, as depth noise makes it do from one frame to the next (128/48 and 128/49
+  // round to the same eighth of an octave)
+  const auto o = MakeSyntheticObject(3, 256);
+  cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(90, 120, 150)), mask(480, 640, CV_8UC1, cv::Scalar(0));
+  cv::Mat small_bgr, small_mask;
+  cv::resize(o.bgr, small_bgr, cv::Size(40, 40), 0, 0, cv::INTER_AREA);
+  cv::resize(o.mask, small_mask, cv::Size(40, 40), 0, 0, cv::INTER_NEAREST);
+  small_bgr.copyTo(frame(cv::Rect(301, 203, 40, 40)), small_mask);
+  small_mask.copyTo(mask(cv::Rect(301, 203, 40, 40)));
+  const cv::Rect box = cv::boundingRect(mask);
+  cv::Mat wider = mask.clone();
+  cv::rectangle(wider, cv::Rect(box.br().x, box.y + box.height / 2 - 2, 1, 4), cv::Scalar(255), cv::FILLED);
+
+  AppearanceConfig exact;
+  AppearanceConfig lattice;
+  lattice.crop.scale_steps_per_octave = 8;
+  lattice.crop.pixel_lattice = true;
+  const LowLevelFeatures a = ExtractLowLevelFeatures({frame, mask, {}}, lattice);
+  const LowLevelFeatures b = ExtractLowLevelFeatures({frame, wider, {}}, lattice);
+  ASSERT_GT(a.keypoints.size(), 10u);
+  EXPECT_GT(SharedKeypoints(a, b), 0.9);
+  // the exact rescaling resamples the whole crop: most keypoints move or vanish
+  const LowLevelFeatures c = ExtractLowLevelFeatures({frame, mask, {}}, exact);
+  const LowLevelFeatures d = ExtractLowLevelFeatures({frame, wider, {}}, exact);
+  EXPECT_LT(SharedKeypoints(c, d), 0.5);
+  // image positions are still those of the object
+  for (const Keypoint& k : a.keypoints) {
+    EXPECT_GE(k.x, box.x - 6.f);
+    EXPECT_LE(k.x, box.br().x + 6.f);
+    EXPECT_GE(k.y, box.y - 6.f);
+    EXPECT_LE(k.y, box.br().y + 6.f);
   }
 }
 
