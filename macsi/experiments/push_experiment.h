@@ -72,7 +72,8 @@ struct PushExperimentConfig {
   RollingThresholds rolling;
   /// The appearance module's defaults but for recognition.new_view_likelihood, 0.10 instead of
   /// 0.25: an image of the same side of a toy slid or turned on the table matches the view
-  /// learned from it a moment before with a likelihood of about 0.1–0.2, so that at 0.25 every
+  /// learned from it a moment before with a likelihood of about 0.1–0.2 (slid 80 mm: median
+  /// 0.12, quartiles 0.09–0.15; `macsi bench appearance-stability`), so that at 0.25 every
   /// pre and post image would start a view of its own (2 views a push) and the main view would
   /// change at random among near-identical views.
   appearance::AppearanceConfig appearance = DefaultAppearance();
