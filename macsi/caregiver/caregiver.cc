@@ -66,6 +66,18 @@ TeacherProfile ParseTeacherProfile(const std::string& name) {
   Fail("unknown teacher profile '", name, "' (expected unbiased or biased)");
 }
 
+namespace {
+
+// A point written [x, y, z]; keeps *v when the key is absent.
+void ReadVec3(YamlReader& r, const std::string& key, Vec3* v) {
+  std::vector<double> xyz = {v->x(), v->y(), v->z()};
+  r.Read(key, &xyz);
+  if (xyz.size() != 3) Fail(r.context(), ": ", key, " needs 3 numbers [x, y, z], got ", xyz.size());
+  *v = Vec3(xyz[0], xyz[1], xyz[2]);
+}
+
+}  // namespace
+
 void CaregiverConfig::Read(YamlReader& r) {
   std::string teacher_name = TeacherProfileName(teacher);
   r.Read("teacher", &teacher_name);
@@ -75,10 +87,7 @@ void CaregiverConfig::Read(YamlReader& r) {
   r.Read("place_y_min", &place_y_min);
   r.Read("place_y_max", &place_y_max);
   r.Read("obstacle_clearance_m", &obstacle_clearance_m);
-  std::vector<double> rest = {hand_rest_position.x(), hand_rest_position.y(), hand_rest_position.z()};
-  r.Read("hand_rest_position", &rest);
-  if (rest.size() != 3) Fail(r.context(), ": hand_rest_position needs 3 numbers [x, y, z], got ", rest.size());
-  hand_rest_position = Vec3(rest[0], rest[1], rest[2]);
+  ReadVec3(r, "hand_rest_position", &hand_rest_position);
   r.Read("hand_rest_yaw_rad", &hand_rest_yaw_rad);
   r.Read("reach_speed_m_s", &reach_speed_m_s);
   r.Read("turn_speed_rad_s", &turn_speed_rad_s);
@@ -91,10 +100,7 @@ void CaregiverConfig::Read(YamlReader& r) {
   r.Read("descent_s", &descent_s);
   r.Read("grasp_pause_s", &grasp_pause_s);
   r.Read("release_pause_s", &release_pause_s);
-  std::vector<double> sp = {show_point.x(), show_point.y(), show_point.z()};
-  r.Read("show_point", &sp);
-  if (sp.size() != 3) Fail(r.context(), ": show_point needs 3 numbers [x, y, z], got ", sp.size());
-  show_point = Vec3(sp[0], sp[1], sp[2]);
+  ReadVec3(r, "show_point", &show_point);
   r.Read("show_roll_rad", &show_roll_rad);
   r.Read("show_turn_rad", &show_turn_rad);
   r.Read("show_hold_s", &show_hold_s);

@@ -39,6 +39,21 @@ Pose Interpolate(const Pose& a, const Pose& b, double s) {
   return out;
 }
 
+// A weld's eq_data holding the relative pose rel of the object in the hand (anchor at the
+// object's origin, torque scale 1).
+void SetWeldData(const Pose& rel, mjtNum* e) {
+  const Quat q(rel.linear());
+  e[0] = e[1] = e[2] = 0;
+  e[3] = rel.translation().x();
+  e[4] = rel.translation().y();
+  e[5] = rel.translation().z();
+  e[6] = q.w();
+  e[7] = q.x();
+  e[8] = q.y();
+  e[9] = q.z();
+  e[10] = 1;
+}
+
 Pose MakePose(const mjtNum* pos, const mjtNum* quat_wxyz) {
   Pose T = Pose::Identity();
   T.translation() = Vec3(pos[0], pos[1], pos[2]);
@@ -209,17 +224,7 @@ void CaregiverHand::Control() {
     commanded_ = Interpolate(s.start, s.target, sv) * s.control.inverse();
     if (s.turning && held_) {
       const Pose rel = Interpolate(s.relative_start, s.relative_target, sv);
-      mjtNum* e = m->eq_data + mjNEQDATA * MujocoAccess::objects(world_)[held_index_].weld_caregiver;
-      const Quat q(rel.linear());
-      e[0] = e[1] = e[2] = 0;  // anchor: the object's origin
-      e[3] = rel.translation().x();
-      e[4] = rel.translation().y();
-      e[5] = rel.translation().z();
-      e[6] = q.w();
-      e[7] = q.x();
-      e[8] = q.y();
-      e[9] = q.z();
-      e[10] = 1;
+      SetWeldData(rel, m->eq_data + mjNEQDATA * MujocoAccess::objects(world_)[held_index_].weld_caregiver);
     }
     if (tau >= 1.0 - 1e-12) ++next_segment_;
     break;
@@ -262,17 +267,7 @@ bool CaregiverHand::Grasp(const std::string& id) {
   // the relative pose they have now (the object's current state, the hand's commanded pose)
   const Pose T_object = MakePose(d->qpos + o.qpos_adr, d->qpos + o.qpos_adr + 3);
   const Pose rel = commanded_.inverse() * T_object;
-  const Quat q(rel.linear());
-  mjtNum* e = m->eq_data + mjNEQDATA * o.weld_caregiver;
-  e[0] = e[1] = e[2] = 0;
-  e[3] = rel.translation().x();
-  e[4] = rel.translation().y();
-  e[5] = rel.translation().z();
-  e[6] = q.w();
-  e[7] = q.x();
-  e[8] = q.y();
-  e[9] = q.z();
-  e[10] = 1;
+  SetWeldData(rel, m->eq_data + mjNEQDATA * o.weld_caregiver);
   m->eq_active[o.weld_caregiver] = 1;
   held_ = id;
   held_index_ = index;
