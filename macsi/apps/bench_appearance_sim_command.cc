@@ -17,6 +17,7 @@
 #include "macsi/common/error.h"
 #include "macsi/common/file_io.h"
 #include "macsi/experiments/curiosity_experiment.h"
+#include "macsi/experiments/progress.h"
 #include "macsi/experiments/rendered_views.h"
 #include "macsi/perception/appearance/appearance_config.h"
 #include "macsi/sim/catalogue.h"
@@ -73,6 +74,7 @@ void AddBenchAppearanceSim(CLI::App& bench) {
 void AddBenchAppearanceStability(CLI::App& bench) {
   struct Options {
     std::string objects, out, config;
+    bool quiet = false;
     experiments::ViewStabilityConfig stability;
   };
   auto opt = std::make_shared<Options>();
@@ -86,6 +88,7 @@ void AddBenchAppearanceStability(CLI::App& bench) {
   cmd->add_option("--config", opt->config, "Appearance config YAML (default: the module's defaults)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", opt->out, "Also write the JSON to this file");
+  cmd->add_flag("--quiet", opt->quiet, "No progress bar");
   cmd->footer(
       "Each base pose (random place, heading, resting side) is learned as the only view of a fresh appearance model "
       "(default configuration, or --config) and recognised after each change: 'again' (same pose, new depth noise), moved by "
@@ -95,10 +98,13 @@ void AddBenchAppearanceStability(CLI::App& bench) {
   cmd->callback([opt] {
     const sim::ObjectCatalogue catalogue = sim::ObjectCatalogue::LoadToys(sim::DefaultAssetDir());
     const std::vector<std::string> ids = opt->objects.empty() ? sim::ExperimentIIIBObjects() : SplitList(opt->objects);
-    spdlog::info("{} base poses of {} objects", opt->stability.bases, ids.size());
+    const appearance::AppearanceConfig config =
+        opt->config.empty() ? appearance::AppearanceConfig{} : appearance::LoadAppearanceConfig(opt->config);
+    experiments::Progress progress("base poses", opt->stability.bases * static_cast<int>(ids.size()), !opt->quiet);
     const nlohmann::json j = experiments::MeasureViewStability(
-        catalogue, ids, opt->stability, experiments::HomeHandPositions(body::MujocoBodyConfig{}),
-        opt->config.empty() ? appearance::AppearanceConfig{} : appearance::LoadAppearanceConfig(opt->config));
+        catalogue, ids, opt->stability, experiments::HomeHandPositions(body::MujocoBodyConfig{}), config,
+        [&](int done) { progress.Update(done); });
+    progress.Finish();
     const std::string text = j.dump(2);
     if (!opt->out.empty()) WriteFileAtomic(opt->out, text + "\n");
     std::printf("%s\n", text.c_str());

@@ -94,7 +94,8 @@ std::string Fixed(double v) {
 
 nlohmann::json MeasureViewStability(const sim::ObjectCatalogue& catalogue, const std::vector<std::string>& ids,
                                     const ViewStabilityConfig& config, const std::vector<Vec3>& home_hands,
-                                    const appearance::AppearanceConfig& appearance) {
+                                    const appearance::AppearanceConfig& appearance,
+                                    const std::function<void(int done)>& on_base) {
   if (config.bases < 1) Fail("view stability: bases must be at least 1");
   if (!(config.x_min < config.x_max && config.y_min < config.y_max)) Fail("view stability: empty placement region");
   for (const std::string& id : ids) catalogue.Get(id);  // unknown ids fail before any rendering
@@ -106,7 +107,10 @@ nlohmann::json MeasureViewStability(const sim::ObjectCatalogue& catalogue, const
 
   std::map<std::string, std::vector<double>> all;                              // by change
   std::map<std::string, std::map<std::string, std::vector<double>>> by_object;  // by object, change
-  int not_seen = 0;
+  int not_seen = 0, done = 0;
+  auto base_done = [&] {
+    if (on_base) on_base(++done);
+  };
   for (const std::string& id : ids) {
     const sim::ObjectSpec& spec = catalogue.Get(id);
     Rng rng = Rng::Stream(config.seed, "view_stability/" + id);
@@ -119,13 +123,10 @@ nlohmann::json MeasureViewStability(const sim::ObjectCatalogue& catalogue, const
       base.side = spec.sides[side].name;
       const std::optional<appearance::AppearanceInput> first =
           Look(catalogue, base, rng.NextU64(), home_hands, config.still);
-      if (!first) {
-        ++not_seen;
-        continue;
-      }
       appearance::AppearanceModel model(appearance);
-      if (!model.Learn(*first, id).learned) {
+      if (!first || !model.Learn(*first, id).learned) {
         ++not_seen;
+        base_done();
         continue;
       }
       auto score = [&](const std::string& change, const sim::ObjectPlacement& p) {
@@ -162,6 +163,7 @@ nlohmann::json MeasureViewStability(const sim::ObjectCatalogue& catalogue, const
         p.side = spec.sides[s].name;
         score("other_side", p);
       }
+      base_done();
     }
   }
 

@@ -5,6 +5,7 @@
 /// perception (no simulator ground truth). The first `train` views of each object are for
 /// learning, the next `test` for recognition.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -63,8 +64,10 @@ struct ViewStabilityConfig {
 /// quartiles over every object and base, and the share at or above 0.07, 0.10 and 0.25),
 /// `per_object` (per object and change, the median likelihood), `not_seen` (renders perception
 /// found no object in, left out). Deterministic for a seed. Throws macsi::Error on an unknown id.
+/// on_base (optional) is called with the number of base poses done after each one.
 nlohmann::json MeasureViewStability(const sim::ObjectCatalogue& catalogue, const std::vector<std::string>& ids,
                                     const ViewStabilityConfig& config, const std::vector<Vec3>& home_hands,
-                                    const appearance::AppearanceConfig& appearance);
+                                    const appearance::AppearanceConfig& appearance,
+                                    const std::function<void(int done)>& on_base = {});
 
 }  // namespace macsi::experiments
