@@ -114,11 +114,12 @@ json AggregateCuriosityDesign(const fs::path& dir) {
   json agg;
   agg["conditions"] = json::object();
   for (const auto& [cond, runs] : results) {
-    std::vector<double> fin, cubes, push, tlt, ask, curve, wall, focus;
+    std::vector<double> fin, closed, cubes, push, tlt, ask, curve, wall, focus;
     std::map<std::string, int> focus_objects;  // the most-chosen object of each run
     for (const auto& [seed, r] : runs) {
       const json& s = r["summary"];
       fin.push_back(s["final_correct"].get<double>());
+      closed.push_back(s.value("final_closed_set_correct", 0.0));
       cubes.push_back(s["share_per_object"].value("cubes", 0.0));
       push.push_back(s["share_per_action"]["push"].get<double>());
       tlt.push_back(s["share_per_action"]["take_lift_throw"].get<double>());
@@ -144,7 +145,8 @@ json AggregateCuriosityDesign(const fs::path& dir) {
       for (const auto& [seed, r] : runs) vals.push_back(r["summary"]["share_per_object"].value(obj, 0.0));
       per_object[obj] = Stats(vals);
     }
-    agg["conditions"][cond] = {{"final_correct", Stats(fin)},  {"share_cubes", Stats(cubes)},
+    agg["conditions"][cond] = {{"final_correct", Stats(fin)},  {"final_closed_set_correct", Stats(closed)},
+                               {"share_cubes", Stats(cubes)},
                                {"share_push", Stats(push)},    {"share_take_lift_throw", Stats(tlt)},
                                {"share_ask_human", Stats(ask)}, {"curve_mean_correct", Stats(curve)},
                                {"share_per_object", per_object}, {"wall_s", Stats(wall)}, {"seeds", runs.size()},
@@ -180,8 +182,8 @@ json AggregateCuriosityDesign(const fs::path& dir) {
   std::ostringstream md;
   md << std::fixed;
   md << "# Experiment III-B: the 2x2 design\n\nMean over seeds with the 95 % interval (Student's t).\n\n";
-  md << "| condition | seeds | final correct /64 | time on cubes | push | take-lift-throw | ask human |\n";
-  md << "|---|---|---|---|---|---|---|\n";
+  md << "| condition | seeds | final correct /64 | closed set /64 | time on cubes | push | take-lift-throw | ask human |\n";
+  md << "|---|---|---|---|---|---|---|---|\n";
   for (const auto& [cond, c] : agg["conditions"].items()) {
     auto f = [&](const char* k, double scale, int prec) {
       std::ostringstream s;
@@ -190,12 +192,14 @@ json AggregateCuriosityDesign(const fs::path& dir) {
       return s.str();
     };
     md << "| " << cond << " | " << c["seeds"] << " | " << f("final_correct", 1, 1) << " | "
-       << f("share_cubes", 100, 1) << " % | " << f("share_push", 100, 1) << " % | "
+       << f("final_closed_set_correct", 1, 1) << " | " << f("share_cubes", 100, 1) << " % | " << f("share_push", 100, 1) << " % | "
        << f("share_take_lift_throw", 100, 1) << " % | " << f("share_ask_human", 100, 1) << " % |\n";
   }
-  md << "| paper, SGIM-ACTS unbiased | 1 | 57 | 54 % | 50.9 % | 23.7 % | 25.4 % |\n";
-  md << "| paper, SGIM-ACTS biased | 1 | – | 51 % | 23.0 % | 40.5 % | 36.5 % |\n";
-  md << "| paper, random | 1 | 50 | – | – | – | – |\n\n";
+  md << "| paper, SGIM-ACTS unbiased | 1 | 57 | – | 54 % | 50.9 % | 23.7 % | 25.4 % |\n";
+  md << "| paper, SGIM-ACTS biased | 1 | – | – | 51 % | 23.0 % | 40.5 % | 36.5 % |\n";
+  md << "| paper, random | 1 | 50 | – | – | – | – | – |\n\n";
+  md << "Closed set: the label of the best-matching view taken even when its likelihood is under the "
+        "recogniser's unknown threshold (the final correct count answers \"unknown\" there).\n\n";
   md << "Focus and final f-measure per object (mean over seeds):\n\n";
   md << "| condition | time on its most-chosen object | most-chosen object (runs) | final f-measure per object |\n";
   md << "|---|---|---|---|\n";

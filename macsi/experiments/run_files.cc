@@ -91,6 +91,7 @@ json SummariseRun(const json& config, const json& steps, const json& evaluations
   s["steps"] = steps.size();
   s["final_correct"] = evaluations.empty() ? 0 : evaluations.back()["correct"].get<int>();
   s["evaluation_images"] = evaluations.empty() ? 0 : evaluations.back()["total"].get<int>();
+  s["final_closed_set_correct"] = evaluations.empty() ? 0 : evaluations.back().value("closed_set_correct", 0);
   s["share_per_object"] = per_object;
   s["share_per_action"] = per_action;
   s["presents_by_caregiver"] = presents;
@@ -130,6 +131,8 @@ json RunFiles::WriteResults(const json& config, const json& steps, const json& e
   md << "| | this run | paper (Ivaldi et al. 2014) |\n|---|---|---|\n";
   md << "| evaluation images recognised at the end | " << summary["final_correct"] << "/"
      << summary["evaluation_images"] << " | SGIM-ACTS 57/64, random 50/64 |\n";
+  md << "| ... with the best view taken even below the unknown threshold (closed set) | "
+     << summary.value("final_closed_set_correct", 0) << "/" << summary["evaluation_images"] << " | - |\n";
   md << "| decision steps | " << summary["steps"] << " | 59 and 74 |\n";
   md << "| share of steps on the cubes | " << std::fixed << std::setprecision(1)
      << 100 * summary["share_per_object"].value("cubes", 0.0) << " % | 54 % (unbiased), 51 % (biased) |\n";

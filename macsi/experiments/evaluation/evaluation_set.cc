@@ -43,8 +43,18 @@ EvaluationResult EvaluationSet::Evaluate(const appearance::AppearanceModel& mode
   EvaluationResult r;
   r.truth = labels_;
   r.predicted.resize(labels_.size());
-  for (size_t i = 0; i < labels_.size(); ++i)
-    if (features_[i]) r.predicted[i] = model.Recognize(*features_[i]).BestLabel();
+  r.closest.resize(labels_.size());
+  r.likelihood.assign(labels_.size(), 0.0);
+  for (size_t i = 0; i < labels_.size(); ++i) {
+    if (!features_[i]) continue;
+    const appearance::Recognition rec = model.Recognize(*features_[i]);
+    r.predicted[i] = rec.BestLabel();
+    if (!rec.views.empty()) {
+      r.closest[i] = rec.views[0].label;
+      r.likelihood[i] = rec.views[0].likelihood;
+    }
+    if (!r.closest[i].empty() && r.closest[i] == labels_[i]) ++r.closed_set_correct;
+  }
   r.scores = Score(r.truth, r.predicted);
   return r;
 }
@@ -55,7 +65,8 @@ nlohmann::json EvaluationJson(const EvaluationResult& r, const std::vector<std::
     auto it = r.scores.per_label.find(l);
     f[l] = it == r.scores.per_label.end() ? 0.0 : it->second.f_measure();
   }
-  return {{"correct", r.scores.correct}, {"total", r.scores.total}, {"f_measure", f}, {"predicted", r.predicted}};
+  return {{"correct", r.scores.correct}, {"total", r.scores.total}, {"f_measure", f}, {"predicted", r.predicted},
+          {"closed_set_correct", r.closed_set_correct}, {"closest", r.closest}, {"likelihood", r.likelihood}};
 }
 
 }  // namespace macsi::experiments

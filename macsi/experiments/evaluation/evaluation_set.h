@@ -21,6 +21,12 @@ struct EvaluationResult {
   std::vector<std::string> truth;      ///< per image
   std::vector<std::string> predicted;  ///< per image, "" when nothing was recognised
   RecognitionScores scores;
+  /// Per image, the label of the best-matching view even when its likelihood is below the
+  /// recogniser's unknown threshold ("" when no entity or no view), and that likelihood (0 then):
+  /// tells an image taken for another object from one seen too weakly.
+  std::vector<std::string> closest;
+  std::vector<double> likelihood;
+  int closed_set_correct = 0;  ///< images whose closest label is the true one
 };
 
 class EvaluationSet {
@@ -46,7 +52,8 @@ class EvaluationSet {
 };
 
 /// An evaluation as the experiments log it: {"correct", "total", "f_measure": {label: F1} for
-/// every label of `labels`, "predicted": [per image]}.
+/// every label of `labels`, "predicted": [per image], "closed_set_correct", "closest": [per
+/// image], "likelihood": [per image]}.
 nlohmann::json EvaluationJson(const EvaluationResult& result, const std::vector<std::string>& labels);
 
 }  // namespace macsi::experiments
