@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "macsi/common/error.h"
 #include "macsi/common/random.h"
@@ -84,7 +87,8 @@ std::optional<appearance::AppearanceInput> Look(const sim::ObjectCatalogue& cata
   return AppearanceInputOf(frame, *obj);
 }
 
-std::string Fixed(double v) {
+// A number as a short key ("5", "0.07").
+std::string Number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);
   return buf;
@@ -101,8 +105,8 @@ nlohmann::json MeasureViewStability(const sim::ObjectCatalogue& catalogue, const
   for (const std::string& id : ids) catalogue.Get(id);  // unknown ids fail before any rendering
 
   std::vector<std::string> changes = {"again"};
-  for (double d : config.moves_m) changes.push_back("moved_" + Fixed(d * 1000) + "mm");
-  for (double a : config.turns_deg) changes.push_back("turned_" + Fixed(a) + "deg");
+  for (double d : config.moves_m) changes.push_back("moved_" + Number(d * 1000) + "mm");
+  for (double a : config.turns_deg) changes.push_back("turned_" + Number(a) + "deg");
   changes.push_back("other_side");
 
   std::map<std::string, std::vector<double>> all;                              // by change
@@ -178,7 +182,7 @@ nlohmann::json MeasureViewStability(const sim::ObjectCatalogue& catalogue, const
     nlohmann::json shares;
     for (double t : {0.07, 0.10, 0.25}) {
       const auto n = std::count_if(v.begin(), v.end(), [t](double l) { return l >= t; });
-      shares[Fixed(t)] = v.empty() ? 0.0 : static_cast<double>(n) / v.size();
+      shares[Number(t)] = v.empty() ? 0.0 : static_cast<double>(n) / v.size();
     }
     out["changes"].push_back({{"change", c}, {"n", q.n}, {"q1", q.q1}, {"median", q.median}, {"q3", q.q3},
                               {"share_at_or_above", shares}});
