@@ -49,10 +49,8 @@ EvaluationResult EvaluationSet::Evaluate(const appearance::AppearanceModel& mode
     if (!features_[i]) continue;
     const appearance::Recognition rec = model.Recognize(*features_[i]);
     r.predicted[i] = rec.BestLabel();
-    if (!rec.views.empty()) {
-      r.closest[i] = rec.views[0].label;
-      r.likelihood[i] = rec.views[0].likelihood;
-    }
+    if (!rec.entities.empty()) r.closest[i] = rec.entities[0].label;
+    r.likelihood[i] = rec.BestLikelihood();
     if (!r.closest[i].empty() && r.closest[i] == labels_[i]) ++r.closed_set_correct;
   }
   r.scores = Score(r.truth, r.predicted);

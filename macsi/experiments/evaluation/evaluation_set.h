@@ -21,12 +21,13 @@ struct EvaluationResult {
   std::vector<std::string> truth;      ///< per image
   std::vector<std::string> predicted;  ///< per image, "" when nothing was recognised
   RecognitionScores scores;
-  /// Per image, the label of the best-matching view even when its likelihood is below the
-  /// recogniser's unknown threshold ("" when no entity or no view), and that likelihood (0 then):
-  /// tells an image taken for another object from one seen too weakly.
+  /// Per image, the label of the best entity even when the best view's likelihood is below the
+  /// recogniser's unknown threshold, so the prediction without that threshold ("" when no
+  /// entity or no view), and the best view's likelihood (0 then): tells an image taken for
+  /// another object from one seen too weakly.
   std::vector<std::string> closest;
   std::vector<double> likelihood;
-  int closed_set_correct = 0;  ///< images whose closest label is the true one
+  int closed_set_correct = 0;  ///< images whose closest label is the true one (>= scores.correct)
 };
 
 class EvaluationSet {

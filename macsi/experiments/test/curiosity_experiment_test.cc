@@ -132,6 +132,21 @@ TEST_F(CuriosityExperimentTest, SameSeedSameResultsAndCompetencesVary) {
   }
   EXPECT_GT(recognised, 0) << "no step recognised anything at post";
   EXPECT_EQ(a["evaluations"].size(), 3u);  // before the first step, after 2 and 4
+  // the closed set takes the best entity even under the unknown threshold: it agrees with every
+  // prediction made and counts at least as many right
+  for (const auto& e : a["evaluations"]) {
+    ASSERT_EQ(e["closest"].size(), e["predicted"].size());
+    ASSERT_EQ(e["likelihood"].size(), e["predicted"].size());
+    EXPECT_GE(e["closed_set_correct"].get<int>(), e["correct"].get<int>());
+    for (size_t i = 0; i < e["predicted"].size(); ++i) {
+      if (!e["predicted"][i].get<std::string>().empty()) {
+        EXPECT_EQ(e["closest"][i], e["predicted"][i]);
+      }
+      EXPECT_GE(e["likelihood"][i].get<double>(), 0.0);
+      EXPECT_LE(e["likelihood"][i].get<double>(), 1.0);
+    }
+  }
+  EXPECT_EQ(a["summary"]["final_closed_set_correct"], a["evaluations"].back()["closed_set_correct"]);
   EXPECT_TRUE(fs::exists(*root_ / "a" / "timeline.csv"));
   EXPECT_TRUE(fs::exists(*root_ / "a" / "report.md"));
 }
