@@ -198,7 +198,7 @@ json AggregateCuriosityDesign(const fs::path& dir) {
   md << "| paper, SGIM-ACTS unbiased | 1 | 57 | – | 54 % | 50.9 % | 23.7 % | 25.4 % |\n";
   md << "| paper, SGIM-ACTS biased | 1 | – | – | 51 % | 23.0 % | 40.5 % | 36.5 % |\n";
   md << "| paper, random | 1 | 50 | – | – | – | – | – |\n\n";
-  md << "Closed set: the label of the best-matching view taken even when its likelihood is under the "
+  md << "Closed set: the best entity's label taken even when the best view's likelihood is under the "
         "recogniser's unknown threshold (the final correct count answers \"unknown\" there).\n\n";
   md << "Focus and final f-measure per object (mean over seeds):\n\n";
   md << "| condition | time on its most-chosen object | most-chosen object (runs) | final f-measure per object |\n";

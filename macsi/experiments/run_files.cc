@@ -131,7 +131,7 @@ json RunFiles::WriteResults(const json& config, const json& steps, const json& e
   md << "| | this run | paper (Ivaldi et al. 2014) |\n|---|---|---|\n";
   md << "| evaluation images recognised at the end | " << summary["final_correct"] << "/"
      << summary["evaluation_images"] << " | SGIM-ACTS 57/64, random 50/64 |\n";
-  md << "| ... with the best view taken even below the unknown threshold (closed set) | "
+  md << "| ... with the best entity taken even below the unknown threshold (closed set) | "
      << summary.value("final_closed_set_correct", 0) << "/" << summary["evaluation_images"] << " | - |\n";
   md << "| decision steps | " << summary["steps"] << " | 59 and 74 |\n";
   md << "| share of steps on the cubes | " << std::fixed << std::setprecision(1)
