@@ -115,10 +115,12 @@ json AggregateCuriosityDesign(const fs::path& dir) {
   agg["conditions"] = json::object();
   for (const auto& [cond, runs] : results) {
     std::vector<double> fin, closed, cubes, push, tlt, ask, curve, wall, focus;
+    bool all_closed = true;  // runs written before the closed-set count have none
     std::map<std::string, int> focus_objects;  // the most-chosen object of each run
     for (const auto& [seed, r] : runs) {
       const json& s = r["summary"];
       fin.push_back(s["final_correct"].get<double>());
+      all_closed = all_closed && s.contains("final_closed_set_correct");
       closed.push_back(s.value("final_closed_set_correct", 0.0));
       cubes.push_back(s["share_per_object"].value("cubes", 0.0));
       push.push_back(s["share_per_action"]["push"].get<double>());
@@ -145,7 +147,8 @@ json AggregateCuriosityDesign(const fs::path& dir) {
       for (const auto& [seed, r] : runs) vals.push_back(r["summary"]["share_per_object"].value(obj, 0.0));
       per_object[obj] = Stats(vals);
     }
-    agg["conditions"][cond] = {{"final_correct", Stats(fin)},  {"final_closed_set_correct", Stats(closed)},
+    agg["conditions"][cond] = {{"final_correct", Stats(fin)},
+                               {"final_closed_set_correct", all_closed ? Stats(closed) : json(nullptr)},
                                {"share_cubes", Stats(cubes)},
                                {"share_push", Stats(push)},    {"share_take_lift_throw", Stats(tlt)},
                                {"share_ask_human", Stats(ask)}, {"curve_mean_correct", Stats(curve)},
@@ -186,13 +189,15 @@ json AggregateCuriosityDesign(const fs::path& dir) {
   md << "|---|---|---|---|---|---|---|---|\n";
   for (const auto& [cond, c] : agg["conditions"].items()) {
     auto f = [&](const char* k, double scale, int prec) {
+      if (c[k].is_null()) return std::string("–");
       std::ostringstream s;
       s << std::fixed << std::setprecision(prec) << scale * c[k]["mean"].get<double>() << " ± "
         << scale * c[k]["ci95"].get<double>();
       return s.str();
     };
     md << "| " << cond << " | " << c["seeds"] << " | " << f("final_correct", 1, 1) << " | "
-       << f("final_closed_set_correct", 1, 1) << " | " << f("share_cubes", 100, 1) << " % | " << f("share_push", 100, 1) << " % | "
+       << f("final_closed_set_correct", 1, 1) << " | " << f("share_cubes", 100, 1) << " % | "
+       << f("share_push", 100, 1) << " % | "
        << f("share_take_lift_throw", 100, 1) << " % | " << f("share_ask_human", 100, 1) << " % |\n";
   }
   md << "| paper, SGIM-ACTS unbiased | 1 | 57 | – | 54 % | 50.9 % | 23.7 % | 25.4 % |\n";
