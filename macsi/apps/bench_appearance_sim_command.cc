@@ -83,18 +83,20 @@ void AddBenchAppearanceStability(CLI::App& bench) {
       "Likelihood of a just-learned view after the object is rendered again, slid, turned or laid on another side");
   cmd->add_option("--objects", opt->objects,
                   "Comma-separated toy ids (default: the five of experiment III-B)");
-  cmd->add_option("--bases", opt->stability.bases, "Base poses per object")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--bases", opt->stability.bases, "Base poses per object")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", opt->stability.seed, "Seed of the poses and the depth noise")->capture_default_str();
   cmd->add_option("--config", opt->config, "Appearance config YAML (default: the module's defaults)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", opt->out, "Also write the JSON to this file");
   cmd->add_flag("--quiet", opt->quiet, "No progress bar");
   cmd->footer(
-      "Each base pose (random place, heading, resting side) is learned as the only view of a fresh appearance model "
-      "(default configuration, or --config) and recognised after each change: 'again' (same pose, new depth noise), moved by "
-      "5, 20 and 80 mm, turned by 5, 15, 30 and 90 degrees, and every other resting side. Prints per change the "
-      "likelihood's quartiles and the share at or above the new-view thresholds 0.07 (III-B), 0.10 (III-A) and "
-      "0.25 (the default).");
+      "Each base pose (random place, heading, resting side) is learned as the only view of a fresh "
+      "appearance model (default configuration, or --config) and recognised after each change: 'again' "
+      "(same pose, new depth noise), moved by 5, 20 and 80 mm, turned by 5, 15, 30 and 90 degrees, and "
+      "every other resting side. Prints per change the likelihood's quartiles and the share at or above "
+      "the new-view thresholds 0.07 (III-B), 0.10 (III-A) and 0.25 (the default).");
   cmd->callback([opt] {
     const sim::ObjectCatalogue catalogue = sim::ObjectCatalogue::LoadToys(sim::DefaultAssetDir());
     const std::vector<std::string> ids = opt->objects.empty() ? sim::ExperimentIIIBObjects() : SplitList(opt->objects);

@@ -185,7 +185,8 @@ json AggregateCuriosityDesign(const fs::path& dir) {
   std::ostringstream md;
   md << std::fixed;
   md << "# Experiment III-B: the 2x2 design\n\nMean over seeds with the 95 % interval (Student's t).\n\n";
-  md << "| condition | seeds | final correct /64 | closed set /64 | time on cubes | push | take-lift-throw | ask human |\n";
+  md << "| condition | seeds | final correct /64 | closed set /64 | time on cubes | push | take-lift-throw | "
+        "ask human |\n";
   md << "|---|---|---|---|---|---|---|---|\n";
   for (const auto& [cond, c] : agg["conditions"].items()) {
     auto f = [&](const char* k, double scale, int prec) {

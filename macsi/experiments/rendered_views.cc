@@ -134,7 +134,8 @@ nlohmann::json MeasureViewStability(const sim::ObjectCatalogue& catalogue, const
         continue;
       }
       auto score = [&](const std::string& change, const sim::ObjectPlacement& p) {
-        const std::optional<appearance::AppearanceInput> seen = Look(catalogue, p, rng.NextU64(), home_hands, config.still);
+        const std::optional<appearance::AppearanceInput> seen =
+            Look(catalogue, p, rng.NextU64(), home_hands, config.still);
         if (!seen) {
           ++not_seen;
           return;

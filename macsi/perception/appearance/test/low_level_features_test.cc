@@ -1,6 +1,7 @@
 #include "macsi/perception/appearance/low_level_features.h"
 
 #include <cmath>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -12,6 +13,21 @@ namespace macsi::appearance {
 namespace {
 
 using testing::MakeSyntheticObject;
+using testing::SyntheticObject;
+
+// A 640x480 frame holding object o shrunk into rectangle at, and its mask. masked: only the
+// object's masked pixels are pasted over the background (else its whole square).
+std::pair<cv::Mat, cv::Mat> InFrame(const SyntheticObject& o, const cv::Rect& at, const cv::Scalar& background,
+                                    bool masked) {
+  cv::Mat frame(480, 640, CV_8UC3, background), mask(480, 640, CV_8UC1, cv::Scalar(0));
+  cv::Mat small_bgr, small_mask;
+  cv::resize(o.bgr, small_bgr, at.size(), 0, 0, cv::INTER_AREA);
+  cv::resize(o.mask, small_mask, at.size(), 0, 0, cv::INTER_NEAREST);
+  if (masked) small_bgr.copyTo(frame(at), small_mask);
+  else small_bgr.copyTo(frame(at));
+  small_mask.copyTo(mask(at));
+  return {frame, mask};
+}
 
 TEST(LowLevelFeaturesTest, FeaturesLieOnTheMask) {
   const auto o = MakeSyntheticObject(1);
@@ -41,12 +57,7 @@ TEST(LowLevelFeaturesTest, FeaturesLieOnTheMask) {
 TEST(LowLevelFeaturesTest, CropIsScaleNormalised) {
   // the same object at half size in a larger frame gives the crop coordinates of the original
   const auto o = MakeSyntheticObject(2, 256);
-  cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(0, 0, 0)), mask(480, 640, CV_8UC1, cv::Scalar(0));
-  cv::Mat small_bgr, small_mask;
-  cv::resize(o.bgr, small_bgr, cv::Size(128, 128), 0, 0, cv::INTER_AREA);
-  cv::resize(o.mask, small_mask, cv::Size(128, 128), 0, 0, cv::INTER_NEAREST);
-  small_bgr.copyTo(frame(cv::Rect(300, 200, 128, 128)));
-  small_mask.copyTo(mask(cv::Rect(300, 200, 128, 128)));
+  const auto [frame, mask] = InFrame(o, cv::Rect(300, 200, 128, 128), cv::Scalar(0, 0, 0), false);
   AppearanceConfig cfg;
   const LowLevelFeatures big = ExtractLowLevelFeatures({o.bgr, o.mask, {}}, cfg);
   const LowLevelFeatures small = ExtractLowLevelFeatures({frame, mask, {}}, cfg);
@@ -78,15 +89,10 @@ double SharedKeypoints(const LowLevelFeatures& a, const LowLevelFeatures& b) {
 
 TEST(LowLevelFeaturesTest, OnOnePixelLatticeAMaskOnePixelWiderGivesTheSameKeypoints) {
   // a small object (as the overhead sensor sees a toy) is enlarged about 2.7 times; its mask
-  // grows by a pixel, as depth noise makes it do from one frame to the next (128/48 and 128/49
-  // round to the same eighth of an octave)
-  const auto o = MakeSyntheticObject(3, 256);
-  cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(90, 120, 150)), mask(480, 640, CV_8UC1, cv::Scalar(0));
-  cv::Mat small_bgr, small_mask;
-  cv::resize(o.bgr, small_bgr, cv::Size(40, 40), 0, 0, cv::INTER_AREA);
-  cv::resize(o.mask, small_mask, cv::Size(40, 40), 0, 0, cv::INTER_NEAREST);
-  small_bgr.copyTo(frame(cv::Rect(301, 203, 40, 40)), small_mask);
-  small_mask.copyTo(mask(cv::Rect(301, 203, 40, 40)));
+  // grows by a pixel, as depth noise makes it do from one frame to the next (128/48 and 128/49,
+  // the box plus margins, round to the same eighth of an octave)
+  const auto [frame, mask] =
+      InFrame(MakeSyntheticObject(3, 256), cv::Rect(301, 203, 40, 40), cv::Scalar(90, 120, 150), true);
   const cv::Rect box = cv::boundingRect(mask);
   cv::Mat wider = mask.clone();
   cv::rectangle(wider, cv::Rect(box.br().x, box.y + box.height / 2 - 2, 1, 4), cv::Scalar(255), cv::FILLED);
