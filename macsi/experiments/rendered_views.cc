@@ -17,6 +17,29 @@
 
 namespace macsi::experiments {
 
+namespace {
+
+// What the robot sees of the object alone at placement p: the whole frame cut by the object's
+// mask (its appearance input) and the object's box; nullopt when perception finds no object.
+struct Seen {
+  appearance::AppearanceInput input;
+  cv::Rect box;
+};
+std::optional<Seen> Look(const sim::ObjectCatalogue& catalogue, const sim::ObjectPlacement& p, uint64_t noise_seed,
+                         const std::vector<Vec3>& home_hands, const StillSceneConfig& still) {
+  sim::SceneSpec scene;
+  scene.seed = noise_seed;
+  scene.objects.push_back(p);
+  auto world = sim::World::Create(scene, catalogue);
+  const RgbdFrame frame = world->Render(sim::kOverheadCamera);
+  const StillScene seen = ObserveStillScene(frame, nullptr, home_hands, still);
+  const ObjectCandidate* obj = seen.largest();
+  if (!obj) return std::nullopt;
+  return Seen{AppearanceInputOf(frame, *obj), obj->box};
+}
+
+}  // namespace
+
 RenderedViews RenderObjectViews(const sim::ObjectCatalogue& catalogue, const std::vector<std::string>& ids,
                                 const RenderedViewsConfig& config, const std::vector<Vec3>& home_hands) {
   if (config.train < 1 || config.test < 1) Fail("rendered views: train and test must be at least 1");
@@ -31,23 +54,19 @@ RenderedViews RenderObjectViews(const sim::ObjectCatalogue& catalogue, const std
     for (int v = 0; v < config.train + config.test; ++v) {
       std::shared_ptr<appearance::AppearanceInput> input;
       for (int attempt = 0; attempt < 5 && !input; ++attempt) {
-        sim::SceneSpec scene;
-        scene.seed = rng.NextU64();
+        const uint64_t noise_seed = rng.NextU64();
         sim::ObjectPlacement p;
         p.id = id;
         p.position = Vec2(rng.Uniform(x_lo, x_hi), rng.Uniform(config.y_min, config.y_max));
         p.yaw_rad = rng.Uniform(-M_PI, M_PI);
         p.side = spec.sides[rng.UniformInt(static_cast<int>(spec.sides.size()))].name;
-        scene.objects.push_back(p);
-        auto world = sim::World::Create(scene, catalogue);
-        const RgbdFrame frame = world->Render(sim::kOverheadCamera);
-        const StillScene seen = ObserveStillScene(frame, nullptr, home_hands, config.still);
-        if (const ObjectCandidate* obj = seen.largest()) {
+        if (const std::optional<Seen> seen = Look(catalogue, p, noise_seed, home_hands, config.still)) {
           // kept as a crop around the object (with a margin) to hold many views in memory
-          const appearance::AppearanceInput whole = AppearanceInputOf(frame, *obj);
+          const appearance::AppearanceInput& whole = seen->input;
+          const cv::Rect& box = seen->box;
           const int m = 12;
-          const cv::Rect roi = cv::Rect(obj->box.x - m, obj->box.y - m, obj->box.width + 2 * m, obj->box.height + 2 * m) &
-                               cv::Rect(0, 0, frame.bgr.cols, frame.bgr.rows);
+          const cv::Rect roi = cv::Rect(box.x - m, box.y - m, box.width + 2 * m, box.height + 2 * m) &
+                               cv::Rect(0, 0, whole.bgr.cols, whole.bgr.rows);
           auto crop = std::make_shared<appearance::AppearanceInput>();
           crop->bgr = whole.bgr(roi).clone();
           if (!whole.mask.empty()) crop->mask = whole.mask(roi).clone();
@@ -70,22 +89,6 @@ RenderedViews RenderObjectViews(const sim::ObjectCatalogue& catalogue, const std
 }
 
 namespace {
-
-// The object alone at placement p, seen and cut out by still-scene perception; nullopt when
-// perception finds no object.
-std::optional<appearance::AppearanceInput> Look(const sim::ObjectCatalogue& catalogue, const sim::ObjectPlacement& p,
-                                                uint64_t noise_seed, const std::vector<Vec3>& home_hands,
-                                                const StillSceneConfig& still) {
-  sim::SceneSpec scene;
-  scene.seed = noise_seed;
-  scene.objects.push_back(p);
-  auto world = sim::World::Create(scene, catalogue);
-  const RgbdFrame frame = world->Render(sim::kOverheadCamera);
-  const StillScene seen = ObserveStillScene(frame, nullptr, home_hands, still);
-  const ObjectCandidate* obj = seen.largest();
-  if (!obj) return std::nullopt;
-  return AppearanceInputOf(frame, *obj);
-}
 
 // A number as a short key ("5", "0.07").
 std::string Number(double v) {
@@ -125,22 +128,20 @@ nlohmann::json MeasureViewStability(const sim::ObjectCatalogue& catalogue, const
       base.yaw_rad = rng.Uniform(-M_PI, M_PI);
       const int side = rng.UniformInt(static_cast<int>(spec.sides.size()));
       base.side = spec.sides[side].name;
-      const std::optional<appearance::AppearanceInput> first =
-          Look(catalogue, base, rng.NextU64(), home_hands, config.still);
+      const std::optional<Seen> first = Look(catalogue, base, rng.NextU64(), home_hands, config.still);
       appearance::AppearanceModel model(appearance);
-      if (!first || !model.Learn(*first, id).learned) {
+      if (!first || !model.Learn(first->input, id).learned) {
         ++not_seen;
         base_done();
         continue;
       }
       auto score = [&](const std::string& change, const sim::ObjectPlacement& p) {
-        const std::optional<appearance::AppearanceInput> seen =
-            Look(catalogue, p, rng.NextU64(), home_hands, config.still);
+        const std::optional<Seen> seen = Look(catalogue, p, rng.NextU64(), home_hands, config.still);
         if (!seen) {
           ++not_seen;
           return;
         }
-        const double l = model.Recognize(*seen).BestLikelihood();
+        const double l = model.Recognize(seen->input).BestLikelihood();
         all[change].push_back(l);
         by_object[id][change].push_back(l);
       };

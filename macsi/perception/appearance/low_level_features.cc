@@ -215,8 +215,13 @@ LowLevelFeatures ExtractLowLevelFeatures(const AppearanceInput& input, const App
     const double q = config.crop.scale_steps_per_octave;
     scale = std::exp2(std::round(std::log2(scale) * q) / q);
   }
-  cv::Mat bgr = image;
-  if (image.channels() == 1) cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
+  // colour of the part resampled: the whole image on the lattice, the box otherwise
+  auto colour = [](const cv::Mat& part) {
+    if (part.channels() == 3) return part;
+    cv::Mat bgr;
+    cv::cvtColor(part, bgr, cv::COLOR_GRAY2BGR);
+    return bgr;
+  };
   cv::Mat crop_bgr, crop_mask, grey;
   CropFrame frame;
   frame.scale = scale;
@@ -228,15 +233,16 @@ LowLevelFeatures ExtractLowLevelFeatures(const AppearanceInput& input, const App
     const cv::Size crop_size(std::max(1, u1 - u0), std::max(1, v1 - v0));
     frame.origin = {u0 / scale, v0 / scale};
     const cv::Matx23d to_crop(scale, 0, 0.5 * scale - 0.5 - u0, 0, scale, 0.5 * scale - 0.5 - v0);
-    cv::warpAffine(bgr, crop_bgr, to_crop, crop_size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::warpAffine(colour(image), crop_bgr, to_crop, crop_size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
     cv::warpAffine(mask, crop_mask, to_crop, crop_size, cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(0));
   } else {
     frame.origin = {static_cast<double>(roi.x), static_cast<double>(roi.y)};
     const cv::Size crop_size(std::max(1, static_cast<int>(std::lround(roi.width * scale))),
                              std::max(1, static_cast<int>(std::lround(roi.height * scale))));
     const int interp = scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR;
-    if (crop_size == roi.size()) crop_bgr = bgr(roi).clone();
-    else cv::resize(bgr(roi), crop_bgr, crop_size, 0, 0, interp);
+    const cv::Mat bgr = colour(image(roi));
+    if (crop_size == roi.size()) crop_bgr = bgr.clone();
+    else cv::resize(bgr, crop_bgr, crop_size, 0, 0, interp);
     cv::resize(mask(roi), crop_mask, crop_size, 0, 0, cv::INTER_NEAREST);
   }
   cv::cvtColor(crop_bgr, grey, cv::COLOR_BGR2GRAY);
