@@ -443,6 +443,12 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
         rec["post"]["view"] = ViewJson(post_view);
         rec["post"]["main_view"] = known ? json(post_main) : json(nullptr);
         rec["post"]["main_view_likelihood"] = known ? recognised.views[0].likelihood : 0.0;
+        // how well the post image still matches the view of the pre image (0 when that view is
+        // not among the ranked ones)
+        double pre_view_likelihood = 0;
+        for (const appearance::ViewMatch& v : recognised.views)
+          if (v.view == pre_view.view) pre_view_likelihood = v.likelihood;
+        rec["post"]["pre_view_likelihood"] = pre_view_likelihood;
         if (post.truth && post.truth->visible_centroid) rec["post"]["true_centroid"] = VecJson(*post.truth->visible_centroid);
         const Vec3 d = after->centroid_robot - before->centroid_robot;
         rec["displacement"] = VecJson(d);
@@ -704,7 +710,7 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
   // trials.csv: one row per push, the perceived measurements and, for validation, the true ones
   std::ostringstream tc;
   tc << "object,trial,side,measured,pre_x,pre_y,pre_z,post_x,post_y,post_z,dx,dy,dz,pre_view,post_view,"
-        "view_changed,new_view,n_views,push_contact,push_reflex,true_dx,true_dy,true_dz,true_rotation_deg,"
+        "post_main_view,post_main_likelihood,post_pre_view_likelihood,view_changed,new_view,n_views,push_contact,push_reflex,true_dx,true_dy,true_dz,true_rotation_deg,"
         "true_tilt_deg,axis_to_push_deg,elongation,note\n";
   for (const json& t : all_trials) {
     auto v3 = [&](const json& p, const char* key) {
@@ -718,7 +724,10 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
        << (t.value("measured", false) ? 1 : 0) << v3(pre, "centroid") << v3(post, "centroid") << v3(t, "displacement")
        << "," << (pre.contains("view") ? std::to_string(pre["view"]["view"].get<int>()) : "") << ","
        << (post.contains("view") ? std::to_string(post["view"]["view"].get<int>()) : "") << ","
-       << (t.contains("view_changed") ? (t["view_changed"].get<bool>() ? "1" : "0") : "") << ","
+       << (post.contains("main_view") && !post["main_view"].is_null() ? std::to_string(post["main_view"].get<int>()) : "")
+       << "," << (post.contains("main_view_likelihood") ? std::to_string(post["main_view_likelihood"].get<double>()) : "")
+       << "," << (post.contains("pre_view_likelihood") ? std::to_string(post["pre_view_likelihood"].get<double>()) : "")
+       << "," << (t.contains("view_changed") ? (t["view_changed"].get<bool>() ? "1" : "0") : "") << ","
        << (post.contains("view") ? (post["view"]["new_view"].get<bool>() ? "1" : "0") : "") << "," << t["n_views"]
        << "," << (t.contains("push") ? (t["push"]["contact"].get<bool>() ? "1" : "0") : "") << ","
        << (t.contains("push") ? t["push"]["reflex"].get<std::string>() : "") << v3(t, "true_displacement") << ","

@@ -111,6 +111,23 @@ TEST_F(PushExperimentTest, TwoRunsAgreeAndTheResultsHoldWhatTheFiguresRead) {
   };
   EXPECT_EQ(lines(*root_ / "a" / "trials.csv"), 1 + 4);
   EXPECT_EQ(lines(*root_ / "a" / "objects.csv"), 1 + 2);
+  // each measured push says how well its post image still matches the pre image's view: the
+  // main view's likelihood when the main view did not change, at most that when it did
+  for (const std::string& id : c.objects) {
+    for (const json& t : Trials(*root_ / "a", id)) {
+      if (!t.value("measured", false)) continue;
+      const double pre_view = t["post"]["pre_view_likelihood"].get<double>();
+      const double main_view = t["post"]["main_view_likelihood"].get<double>();
+      EXPECT_GE(pre_view, 0.0) << id;
+      if (t["post"]["main_view"].is_null()) continue;  // unknown: no main view after
+      EXPECT_LE(pre_view, main_view) << id;
+      if (!t["view_changed"].get<bool>()) {
+        EXPECT_EQ(pre_view, main_view) << id;
+      }
+    }
+  }
+  EXPECT_NE(ReadFile(*root_ / "a" / "trials.csv").find("post_main_view,post_main_likelihood,post_pre_view_likelihood"),
+            std::string::npos);
   const std::string report = ReadFile(*root_ / "a" / "report.md");
   EXPECT_NE(report.find("paper"), std::string::npos);
   EXPECT_NE(report.find("blue ball"), std::string::npos);
