@@ -556,7 +556,7 @@ json SummariseObjectTrials(const json& trials, const RollingThresholds& threshol
                                     {"n", s.validated}};
   // what the object truly did, to read the view changes against (validation only)
   j["true_rotation"] = {{"median_deg", s.true_rotation_median_deg}, {"turn_rate", s.true_turn_rate},
-                        {"tilt_rate", s.true_tilt_rate}};
+                        {"tilt_rate", s.true_tilt_rate}, {"unexplained_view_change_rate", s.unexplained_view_change_rate}};
   // the pushes that hit it end-on against those that hit its long side (perceived axis)
   j["by_direction"] = DirectionJson(s.by_direction);
   j["perceived_vs_true_axis_deg"] = {{"median", s.axis_error_deg}, {"n", s.axis_validated}};
@@ -822,13 +822,15 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
         "orientation before and after, for validation only): the share of pushes that turned it by more than "
      << kTurnDeg << "°, the share that tilted it by more than " << kTiltDeg
      << "° (its up direction seen from the object moved that much: it tipped onto another side, or rolled), and "
-        "the share whose main view changed:";
+        "the share whose main view changed, and the share whose main view changed although the object neither turned "
+        "nor tilted that much (the appearance model's own noise):";
   for (const std::string& id : ids) {
     if (!objects.contains(id) || !objects[id].contains("true_rotation")) continue;
     const json& r = objects[id]["true_rotation"];
     md << " " << objects[id]["name"].get<std::string>() << " " << Fixed(100 * r["turn_rate"].get<double>(), 0)
        << " / " << Fixed(100 * r["tilt_rate"].get<double>(), 0) << " / "
-       << Fixed(100 * objects[id]["view_change_rate"].get<double>(), 0) << " %;";
+       << Fixed(100 * objects[id]["view_change_rate"].get<double>(), 0) << " / "
+       << Fixed(100 * r.value("unexplained_view_change_rate", 0.0), 0) << " %;";
   }
   md << "\n\nWall time " << Fixed(wall_s, 0) << " s (worker processes: " << Fixed(object_wall, 0) << " s wall, "
      << Fixed(object_cpu, 0) << " s CPU in all); the paper's 420 pushes took 6–7 hours on the robot.\n\n";

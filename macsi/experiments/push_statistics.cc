@@ -78,7 +78,7 @@ PushSummary SummarisePushes(const std::vector<PushMeasure>& pushes, const Rollin
   PushSummary s;
   s.trials = static_cast<int>(pushes.size());
   std::vector<double> dx, dy, dz, ex, ey, ez, rotation, axis_error;
-  int changed = 0, toppled = 0, turned = 0, tilted = 0;
+  int changed = 0, toppled = 0, turned = 0, tilted = 0, unexplained = 0;
   for (const PushMeasure& p : pushes) {
     if (!p.measured) continue;
     ++s.measured;
@@ -97,8 +97,10 @@ PushSummary SummarisePushes(const std::vector<PushMeasure>& pushes, const Rollin
       axis_error.push_back(std::abs(p.axis->to_push_deg - p.true_axis->to_push_deg));
     if (p.true_rotation_deg && p.true_tilt_deg) {
       rotation.push_back(*p.true_rotation_deg);
-      turned += *p.true_rotation_deg > kTurnDeg;
-      tilted += *p.true_tilt_deg > kTiltDeg;
+      const bool turn = *p.true_rotation_deg > kTurnDeg, tilt = *p.true_tilt_deg > kTiltDeg;
+      turned += turn;
+      tilted += tilt;
+      unexplained += p.view_changed && !turn && !tilt;
     }
   }
   s.dx = QuartilesOf(dx);
@@ -119,6 +121,7 @@ PushSummary SummarisePushes(const std::vector<PushMeasure>& pushes, const Rollin
     s.true_rotation_median_deg = QuartilesOf(rotation).median;
     s.true_turn_rate = static_cast<double>(turned) / rotation.size();
     s.true_tilt_rate = static_cast<double>(tilted) / rotation.size();
+    s.unexplained_view_change_rate = static_cast<double>(unexplained) / rotation.size();
   }
   return s;
 }

@@ -106,6 +106,9 @@ struct PushSummary {
   double true_rotation_median_deg = 0;
   double true_turn_rate = 0;
   double true_tilt_rate = 0;
+  /// The share of pushes whose main view changed although the object neither turned by more
+  /// than kTurnDeg nor tilted by more than kTiltDeg: the appearance model's own noise.
+  double unexplained_view_change_rate = 0;
   /// The pushes split by the direction of the perceived long axis.
   DirectionalRolling by_direction;
   /// Median |perceived − true| angle of the long axis to the push, degrees, over the pushes whose

@@ -77,11 +77,14 @@ TEST(PushStatisticsTest, RotationSeparatesATurnOnTheSpotFromAChangeOfSide) {
     p[i].measured = true;
     p[i].true_rotation_deg = angle[i];
     p[i].true_tilt_deg = tilt[i];
+    p[i].view_changed = i < 2;  // the push that barely turned it, and the quarter turn
   }
   const PushSummary s = SummarisePushes(p);
   EXPECT_DOUBLE_EQ(s.true_rotation_median_deg, 90);
   EXPECT_DOUBLE_EQ(s.true_turn_rate, 2.0 / 3);
   EXPECT_DOUBLE_EQ(s.true_tilt_rate, 1.0 / 3);
+  // the view changed after a 10° turn: nothing the object did explains it
+  EXPECT_DOUBLE_EQ(s.unexplained_view_change_rate, 1.0 / 3);
 }
 
 PushMeasure Push(double dy, double axis_to_push_deg, double elongation = 2, double dz = 0) {
