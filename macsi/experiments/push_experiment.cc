@@ -556,7 +556,8 @@ json SummariseObjectTrials(const json& trials, const RollingThresholds& threshol
                                     {"n", s.validated}};
   // what the object truly did, to read the view changes against (validation only)
   j["true_rotation"] = {{"median_deg", s.true_rotation_median_deg}, {"turn_rate", s.true_turn_rate},
-                        {"tilt_rate", s.true_tilt_rate}, {"unexplained_view_change_rate", s.unexplained_view_change_rate}};
+                        {"tilt_rate", s.true_tilt_rate},
+                        {"unexplained_view_change_rate", s.unexplained_view_change_rate}};
   // the pushes that hit it end-on against those that hit its long side (perceived axis)
   j["by_direction"] = DirectionJson(s.by_direction);
   j["perceived_vs_true_axis_deg"] = {{"median", s.axis_error_deg}, {"n", s.axis_validated}};
@@ -710,30 +711,32 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
   // trials.csv: one row per push, the perceived measurements and, for validation, the true ones
   std::ostringstream tc;
   tc << "object,trial,side,measured,pre_x,pre_y,pre_z,post_x,post_y,post_z,dx,dy,dz,pre_view,post_view,"
-        "post_main_view,post_main_likelihood,post_pre_view_likelihood,view_changed,new_view,n_views,push_contact,push_reflex,true_dx,true_dy,true_dz,true_rotation_deg,"
-        "true_tilt_deg,axis_to_push_deg,elongation,note\n";
+        "post_main_view,post_main_likelihood,post_pre_view_likelihood,view_changed,new_view,n_views,push_contact,"
+        "push_reflex,true_dx,true_dy,true_dz,true_rotation_deg,true_tilt_deg,axis_to_push_deg,elongation,note\n";
   for (const json& t : all_trials) {
     auto v3 = [&](const json& p, const char* key) {
       std::string s;
       for (int i = 0; i < 3; ++i) s += "," + (p.contains(key) ? std::to_string(p[key][i].get<double>()) : "");
       return s;
     };
-    auto num = [&](const char* key) { return t.contains(key) ? std::to_string(t[key].get<double>()) : std::string(); };
+    auto num_of = [](const json& j, const char* key) {
+      return j.contains(key) ? std::to_string(j[key].get<double>()) : std::string();
+    };
+    auto num = [&](const char* key) { return num_of(t, key); };
     const json pre = t.value("pre", json::object()), post = t.value("post", json::object());
     tc << t["object"].get<std::string>() << "," << t["trial"] << "," << t.value("side", "") << ","
        << (t.value("measured", false) ? 1 : 0) << v3(pre, "centroid") << v3(post, "centroid") << v3(t, "displacement")
        << "," << (pre.contains("view") ? std::to_string(pre["view"]["view"].get<int>()) : "") << ","
        << (post.contains("view") ? std::to_string(post["view"]["view"].get<int>()) : "") << ","
-       << (post.contains("main_view") && !post["main_view"].is_null() ? std::to_string(post["main_view"].get<int>()) : "")
-       << "," << (post.contains("main_view_likelihood") ? std::to_string(post["main_view_likelihood"].get<double>()) : "")
-       << "," << (post.contains("pre_view_likelihood") ? std::to_string(post["pre_view_likelihood"].get<double>()) : "")
+       << (post.contains("main_view") && !post["main_view"].is_null() ? std::to_string(post["main_view"].get<int>())
+                                                                       : "")
+       << "," << num_of(post, "main_view_likelihood") << "," << num_of(post, "pre_view_likelihood")
        << "," << (t.contains("view_changed") ? (t["view_changed"].get<bool>() ? "1" : "0") : "") << ","
        << (post.contains("view") ? (post["view"]["new_view"].get<bool>() ? "1" : "0") : "") << "," << t["n_views"]
        << "," << (t.contains("push") ? (t["push"]["contact"].get<bool>() ? "1" : "0") : "") << ","
        << (t.contains("push") ? t["push"]["reflex"].get<std::string>() : "") << v3(t, "true_displacement") << ","
-       << num("true_rotation_deg") << "," << num("true_tilt_deg") << ","
-       << (pre.contains("axis_to_push_deg") ? std::to_string(pre["axis_to_push_deg"].get<double>()) : "") << ","
-       << (pre.contains("elongation") ? std::to_string(pre["elongation"].get<double>()) : "") << ",\""
+       << num("true_rotation_deg") << "," << num("true_tilt_deg") << "," << num_of(pre, "axis_to_push_deg") << ","
+       << num_of(pre, "elongation") << ",\""
        << t.value("note", "") << "\"\n";
   }
   WriteFileAtomic(dir / "trials.csv", tc.str());
