@@ -59,6 +59,8 @@ void CuriosityExperimentConfig::Validate() const {
   caregiver::ParseTeacherProfile(teacher);
   if (competence_likelihood != "probability" && competence_likelihood != "cosine")
     Fail("experiment config: competence_likelihood must be probability or cosine, not '", competence_likelihood, "'");
+  if (competence_unknown != "c1" && competence_unknown != "ranked")
+    Fail("experiment config: competence_unknown must be c1 or ranked, not '", competence_unknown, "'");
   if (objects.empty()) Fail("experiment config: no objects");
   if (steps < 1) Fail("experiment config: steps must be >= 1");
   if (eval_every < 1) Fail("experiment config: eval_every must be >= 1");
@@ -120,6 +122,7 @@ CuriosityExperimentConfig ReadCuriosityExperimentConfig(const YAML::Node& node, 
   r.Read("evaldb_images", &c.evaldb_images);
   r.Read("settle_s", &c.settle_s);
   r.Read("competence_likelihood", &c.competence_likelihood);
+  r.Read("competence_unknown", &c.competence_unknown);
   r.Section("curiosity", [&](YamlReader& sub) { c.curiosity.Read(sub); });
   r.Section("caregiver", [&](YamlReader& sub) { c.caregiver.Read(sub); });
   r.Section("action", [&](YamlReader& sub) { c.action.Read(sub); });
@@ -144,6 +147,7 @@ json ToJson(const CuriosityExperimentConfig& c) {
   j["settle_s"] = c.settle_s;
   j["reach_box"] = {c.reach_x_min, c.reach_x_max, c.reach_y_min, c.reach_y_max};
   j["competence_likelihood"] = c.competence_likelihood;
+  j["competence_unknown"] = c.competence_unknown;
   j["curiosity"] = curiosity::ToJson(c.curiosity);
   j["appearance"] = appearance::AppearanceConfigToYaml(c.appearance);
   return j;
@@ -164,18 +168,19 @@ constexpr double kThrowReleaseForward = 0.06;
 // clears the table by about 1.5 cm.
 constexpr double kMinPushHeight = 0.04;
 
-std::vector<curiosity::RankedLabel> Ranked(const appearance::Recognition& rec, bool probability) {
+std::vector<curiosity::RankedLabel> Ranked(const appearance::Recognition& rec, bool probability,
+                                           bool below_unknown) {
   std::vector<curiosity::RankedLabel> out;
-  if (rec.unknown) return out;
+  if (rec.unknown && !below_unknown) return out;
   for (size_t i = 0; i < rec.views.size() && i < 2; ++i)
     out.push_back({rec.views[i].label, probability ? rec.views[i].probability : rec.views[i].likelihood,
                    rec.views[i].label_views});
   return out;
 }
 
+// The three best views, also when the answer is "unknown" (the step's recognition_unknown).
 json RecognitionJson(const appearance::Recognition& rec) {
   json a = json::array();
-  if (rec.unknown) return a;
   for (size_t i = 0; i < rec.views.size() && i < 3; ++i)
     a.push_back({{"label", rec.views[i].label}, {"likelihood", rec.views[i].likelihood},
                  {"probability", rec.views[i].probability},
@@ -385,10 +390,12 @@ json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const Cu
     double gamma = config.curiosity.c1;
     if (const ObjectCandidate* obj = post.single()) {
       const appearance::Recognition recognition = perception.Recognize(0);
-      const std::vector<curiosity::RankedLabel> ranked = Ranked(recognition, config.competence_likelihood == "probability");
+      const std::vector<curiosity::RankedLabel> ranked = Ranked(recognition, config.competence_likelihood == "probability",
+                                                                          config.competence_unknown == "ranked");
       const curiosity::CompetenceResult c = curiosity::Competence(ranked, label, config.curiosity.c1);
       gamma = c.value;
       rec["recognition"] = RecognitionJson(recognition);
+      rec["recognition_unknown"] = recognition.unknown;
       const appearance::LearnOutcome learned = perception.Learn(0, label);
       rec["learned"] = {{"learned", learned.learned}, {"view", learned.view}, {"new_view", learned.new_view}};
       memory::EntityRecord e = memory.EntityLabelled(label).value_or(memory::EntityRecord{});

@@ -59,6 +59,10 @@ struct CuriosityExperimentConfig {
   /// views n1, and an object whose images keep needing new views (the cubes) progresses most.
   /// Chosen on seeds 1001-1003 (docs/results/experiment_iiib.md).
   std::string competence_likelihood = "probability";
+  /// What the competence takes when the recogniser's best view is under the appearance module's
+  /// unknown likelihood (the answer "unknown"): "c1" (γ = c1, nothing was recognised) or
+  /// "ranked" (the two best views all the same, as the recogniser ranks them).
+  std::string competence_unknown = "c1";
   /// The appearance module's defaults but for recognition.new_view_likelihood, 0.07 instead of
   /// 0.25 (chosen on seeds >= 1000): another image of a toy on a side the robot has seen matches
   /// that view at about 0.08-0.15, so that at 0.25 nearly every image started a view of its own

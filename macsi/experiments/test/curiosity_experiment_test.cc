@@ -71,6 +71,14 @@ TEST(CuriosityExperimentConfigTest, CompetenceLikelihoodIsProbabilityOrCosine) {
   EXPECT_THROW(ReadCuriosityExperimentConfigText("competence_likelihood: votes\n", "test").Validate(), Error);
 }
 
+TEST(CuriosityExperimentConfigTest, CompetenceOfAnUnknownAnswerIsC1OrRanked) {
+  EXPECT_EQ(CuriosityExperimentConfig{}.competence_unknown, "c1");
+  const CuriosityExperimentConfig c = ReadCuriosityExperimentConfigText("competence_unknown: ranked\n", "test");
+  EXPECT_EQ(c.competence_unknown, "ranked");
+  EXPECT_EQ(ToJson(c)["competence_unknown"], "ranked");
+  EXPECT_THROW(ReadCuriosityExperimentConfigText("competence_unknown: zero\n", "test").Validate(), Error);
+}
+
 // A strategies list without a parameter the loop reads is refused when the config is read, not
 // at the first step that chooses the strategy.
 TEST(CuriosityExperimentConfigTest, StrategiesMustCarryTheParametersTheLoopReads) {
@@ -118,9 +126,15 @@ TEST_F(CuriosityExperimentTest, SameSeedSameResultsAndCompetencesVary) {
   EXPECT_GT(competences.size(), 1u) << "competence is constant over the steps";
   // the competence is Appendix A's over the logged ranked views, p = each view's probability
   // (the default competence_likelihood)
+  // an "unknown" answer (best view under the unknown likelihood) gives c1 (the default
+  // competence_unknown), its ranked views logged all the same
   int recognised = 0;
   for (const auto& s : a["steps"]) {
     if (!s.contains("recognition") || s["recognition"].empty()) continue;
+    if (s["recognition_unknown"].get<bool>()) {
+      EXPECT_EQ(s["competence"].get<double>(), -1.0) << s.dump();
+      continue;
+    }
     ++recognised;
     std::vector<curiosity::RankedLabel> ranked;
     for (size_t i = 0; i < s["recognition"].size() && i < 2; ++i) {
