@@ -179,6 +179,31 @@ json AggregateCuriosityDesign(const fs::path& dir) {
       {"sgim_curve_unbiased_minus_biased", paired("sgim_unbiased", "sgim_biased", CurveMean)},
       {"random_curve_unbiased_minus_biased", paired("random_unbiased", "random_biased", CurveMean)},
   };
+  // SGIM-ACTS − random per evaluation, seed-paired: when in the run a lead is gained or lost
+  agg["paired_over_time"] = json::object();
+  for (const char* teacher : {"unbiased", "biased"}) {
+    const std::string a = std::string("sgim_") + teacher, b = std::string("random_") + teacher;
+    if (!results.count(a) || !results.count(b)) continue;
+    std::map<int, std::vector<double>> by_step;
+    for (const auto& [seed, ra] : results.at(a)) {
+      auto it = results.at(b).find(seed);
+      if (it == results.at(b).end()) continue;
+      std::map<int, double> rb;
+      for (const auto& e : it->second["evaluations"]) rb[e["step"].get<int>()] = e["correct"].get<double>();
+      for (const auto& e : ra["evaluations"]) {
+        auto jt = rb.find(e["step"].get<int>());
+        if (jt != rb.end()) by_step[jt->first].push_back(e["correct"].get<double>() - jt->second);
+      }
+    }
+    json rows = json::array();
+    for (const auto& [step, d] : by_step) {
+      json row = Stats(d);
+      row["step"] = step;
+      row["excludes_zero"] = d.size() >= 2 && (row["low"].get<double>() > 0 || row["high"].get<double>() < 0);
+      rows.push_back(row);
+    }
+    agg["paired_over_time"][std::string("sgim_minus_random_") + teacher] = rows;
+  }
   WriteFileAtomic(dir / "design.json", agg.dump(2) + "\n");
 
   // report
@@ -225,6 +250,36 @@ json AggregateCuriosityDesign(const fs::path& dir) {
        << " (n = " << v["n"] << ")" << (v["excludes_zero"].get<bool>() ? " — excludes zero" : "") << "\n";
   }
   md << "\n![recognition over time](fig11_correct_over_time.png)\n";
+  if (!agg["paired_over_time"].empty()) {
+    md << "\nSGIM-ACTS − random per evaluation, seed-paired (images of 64; mean ± 95 % interval, * excludes "
+          "zero):\n\n| step |";
+    std::vector<std::string> teachers;
+    for (const char* teacher : {"unbiased", "biased"}) {
+      if (!agg["paired_over_time"].contains(std::string("sgim_minus_random_") + teacher)) continue;
+      teachers.push_back(std::string("sgim_minus_random_") + teacher);
+      md << " " << teacher << " teacher |";
+    }
+    md << "\n|---|";
+    for (size_t i = 0; i < teachers.size(); ++i) md << "---|";
+    md << "\n";
+    std::map<int, std::map<std::string, json>> rows;  // step -> teacher -> stats
+    for (const auto& t : teachers)
+      for (const auto& row : agg["paired_over_time"][t]) rows[row["step"].get<int>()][t] = row;
+    for (const auto& [step, by] : rows) {
+      md << "| " << step << " |";
+      for (const auto& t : teachers) {
+        auto it = by.find(t);
+        if (it == by.end()) {
+          md << " – |";
+          continue;
+        }
+        md << " " << std::showpos << std::setprecision(1) << it->second["mean"].get<double>() << std::noshowpos
+           << " ± " << it->second["ci95"].get<double>() << (it->second["excludes_zero"].get<bool>() ? " *" : "") << " |";
+      }
+      md << "\n";
+    }
+    md << "\n![SGIM-ACTS minus random over time](fig11_difference.png)\n";
+  }
   WriteFileAtomic(dir / "report.md", md.str());
   return agg;
 }

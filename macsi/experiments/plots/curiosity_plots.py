@@ -3,8 +3,9 @@
 
 Usage: curiosity_plots.py RESULTS_DIR OUT_DIR
 RESULTS_DIR holds one run (result.json) or a design (*/seed_*/result.json). Writes
-fig11_correct_over_time.png and fig12_<strategy>_<teacher>.png (for the lowest seed of each
-condition) into OUT_DIR.
+fig11_correct_over_time.png, fig12_<strategy>_<teacher>.png (for the lowest seed of each
+condition) and, for a design with its design.json, fig11_difference.png (SGIM-ACTS - random per
+evaluation) into OUT_DIR.
 """
 import glob
 import json
@@ -126,6 +127,32 @@ def fig12(run, out):
     fig.savefig(os.path.join(out, f"fig12_{s['strategy']}_{s['teacher']}.png"), dpi=120, bbox_inches="tight")
     plt.close(fig)
 
+def fig11_difference(design, out):
+    """SGIM-ACTS - random per evaluation, seed-paired, from design.json's paired_over_time."""
+    series = design.get("paired_over_time") or {}
+    if not series:
+        return
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    for key, style, colour in (("sgim_minus_random_unbiased", "-", "#d62728"),
+                               ("sgim_minus_random_biased", "--", "#ff7f0e")):
+        rows = series.get(key)
+        if not rows:
+            continue
+        xs = [r["step"] for r in rows]
+        ms = [r["mean"] for r in rows]
+        ax.plot(xs, ms, style, color=colour, label=f"{key.rsplit('_', 1)[1]} teacher (n={rows[-1]['n']})")
+        ax.fill_between(xs, [r["low"] for r in rows], [r["high"] for r in rows], color=colour, alpha=0.12)
+    ax.axhline(0, color="k", lw=0.8)
+    ax.axhline(7, color="#7f7f7f", lw=0.6, ls=":", label="paper: final 57 - 50")
+    ax.set_xlabel("decision step")
+    ax.set_ylabel("SGIM-ACTS - random (images)")
+    ax.set_title("SGIM-ACTS minus random choice, seed-paired, mean and 95 % interval")
+    ax.legend(fontsize=7, loc="upper right")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "fig11_difference.png"), dpi=120)
+    plt.close(fig)
+
 
 def main():
     if len(sys.argv) != 3:
@@ -135,6 +162,10 @@ def main():
         sys.exit(f"curiosity_plots: no result.json with evaluations under {sys.argv[1]}")
     os.makedirs(sys.argv[2], exist_ok=True)
     fig11(runs, sys.argv[2])
+    design_file = os.path.join(sys.argv[1], "design.json")
+    if os.path.exists(design_file):
+        with open(design_file) as f:
+            fig11_difference(json.load(f), sys.argv[2])
     firsts = {}
     for r in runs:
         s = r["summary"]

@@ -188,6 +188,14 @@ TEST_F(CuriosityExperimentTest, DesignAggregatesRunsIntoPairedDifferences) {
   EXPECT_EQ(agg["paired"]["sgim_minus_random_final_unbiased"]["n"], 1);
   EXPECT_EQ(agg["paired"]["sgim_minus_random_curve_unbiased"]["n"], 1);
   EXPECT_TRUE(agg["paired"]["sgim_minus_random_final_biased"].is_null());
+  // per evaluation (steps 0 and 2): the last is the final difference
+  const json& over_time = agg["paired_over_time"]["sgim_minus_random_unbiased"];
+  ASSERT_EQ(over_time.size(), 2u);
+  EXPECT_EQ(over_time[0]["step"], 0);
+  EXPECT_EQ(over_time[0]["mean"], 0.0);  // before any step both know nothing
+  EXPECT_EQ(over_time[1]["step"], 2);
+  EXPECT_EQ(over_time[1]["mean"], agg["paired"]["sgim_minus_random_final_unbiased"]["mean"]);
+  EXPECT_FALSE(agg["paired_over_time"].contains("sgim_minus_random_biased"));
   EXPECT_TRUE(fs::exists(*root_ / "design" / "report.md"));
 }
 
