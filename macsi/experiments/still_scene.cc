@@ -75,6 +75,12 @@ std::vector<perception::StaticSegment> MergeTouching(const std::vector<perceptio
 
 }  // namespace
 
+perception::StaticSegmenterConfig StillSceneSegments() {
+  perception::StaticSegmenterConfig c;
+  c.grow_iterations = 20;
+  return c;
+}
+
 StillScene ObserveStillScene(const RgbdFrame& frame, const Proprioception* proprioception,
                              const std::vector<Vec3>& home_hands, const StillSceneConfig& config) {
   StillScene out;

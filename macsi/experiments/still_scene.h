@@ -17,9 +17,18 @@
 
 namespace macsi::experiments {
 
+/// The static segmenter's defaults but for grow_iterations, 20 instead of 6: a still look at one
+/// object gives the pieces the segmenter cuts off (under its min_area_px) back to the adjacent
+/// part across up to about 20 px. Seen from above, the body of the standing toy chicken between
+/// its head (nearer by 5-9 cm: a depth discontinuity) and its tail is 10-15 px wide at 1 m; with
+/// 6 passes it stayed unlabelled, head and tail were 10-15 px apart, beyond merge_gap_px, and the
+/// chicken was two objects (in half of the chicken's steps of experiment III-B with ten objects).
+/// The tracking pipeline (perception/motion) keeps 6, where a hand often rests beside an object.
+perception::StaticSegmenterConfig StillSceneSegments();
+
 struct StillSceneConfig {
   perception::WorkspaceConfig workspace;
-  perception::StaticSegmenterConfig segments;
+  perception::StaticSegmenterConfig segments = StillSceneSegments();
   /// Where objects are looked for: segment centroids in this box of the robot frame, metres.
   /// (x_min keeps the robot's forearms, which enter the view from its side, out.)
   double x_min = 0.17, x_max = 0.95, y_min = -0.9, y_max = 0.9;
