@@ -34,7 +34,7 @@ macsi_cc_library(
 
 macsi_cc_test(
   NAME experiments_loop_test
-  SRCS test/curiosity_experiment_test.cc test/rendered_views_test.cc
+  SRCS test/curiosity_experiment_test.cc test/rendered_views_test.cc test/still_scene_test.cc
   DEPS macsi::experiments_loop macsi::experiments_evaluation
   TIMEOUT 900
 )
