@@ -390,8 +390,8 @@ json RunCuriosityExperiment(const CuriosityExperimentConfig& config_in, const Cu
     double gamma = config.curiosity.c1;
     if (const ObjectCandidate* obj = post.single()) {
       const appearance::Recognition recognition = perception.Recognize(0);
-      const std::vector<curiosity::RankedLabel> ranked = Ranked(recognition, config.competence_likelihood == "probability",
-                                                                          config.competence_unknown == "ranked");
+      const std::vector<curiosity::RankedLabel> ranked =
+          Ranked(recognition, config.competence_likelihood == "probability", config.competence_unknown == "ranked");
       const curiosity::CompetenceResult c = curiosity::Competence(ranked, label, config.curiosity.c1);
       gamma = c.value;
       rec["recognition"] = RecognitionJson(recognition);

@@ -127,6 +127,7 @@ def fig12(run, out):
     fig.savefig(os.path.join(out, f"fig12_{s['strategy']}_{s['teacher']}.png"), dpi=120, bbox_inches="tight")
     plt.close(fig)
 
+
 def fig11_difference(design, out):
     """SGIM-ACTS - random per evaluation, seed-paired, from design.json's paired_over_time."""
     series = design.get("paired_over_time") or {}
