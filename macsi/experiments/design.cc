@@ -49,6 +49,13 @@ json Stats(const std::vector<double>& v) {
   return {{"mean", m}, {"ci95", ci}, {"n", v.size()}, {"low", m - ci}, {"high", m + ci}};
 }
 
+// Stats of seed-paired differences, with whether their 95 % interval excludes zero.
+json PairedStats(const std::vector<double>& d) {
+  json s = Stats(d);
+  s["excludes_zero"] = d.size() >= 2 && (s["low"].get<double>() > 0 || s["high"].get<double>() < 0);
+  return s;
+}
+
 }  // namespace
 
 std::pair<double, double> MeanCi95(const std::vector<double>& v) {
@@ -164,9 +171,7 @@ json AggregateCuriosityDesign(const fs::path& dir) {
       auto it = results.at(b).find(seed);
       if (it != results.at(b).end()) d.push_back(metric(ra) - metric(it->second));
     }
-    json s = Stats(d);
-    s["excludes_zero"] = d.size() >= 2 && (s["low"].get<double>() > 0 || s["high"].get<double>() < 0);
-    return s;
+    return PairedStats(d);
   };
   auto final_correct = [](const json& r) { return r["summary"]["final_correct"].get<double>(); };
   auto tlt = [](const json& r) { return r["summary"]["share_per_action"]["take_lift_throw"].get<double>(); };
@@ -197,9 +202,8 @@ json AggregateCuriosityDesign(const fs::path& dir) {
     }
     json rows = json::array();
     for (const auto& [step, d] : by_step) {
-      json row = Stats(d);
+      json row = PairedStats(d);
       row["step"] = step;
-      row["excludes_zero"] = d.size() >= 2 && (row["low"].get<double>() > 0 || row["high"].get<double>() < 0);
       rows.push_back(row);
     }
     agg["paired_over_time"][std::string("sgim_minus_random_") + teacher] = rows;
