@@ -59,6 +59,8 @@ void PushExperimentConfig::Validate() const {
   if (!(still_period_s > 0) || still_checks < 1 || still_max_pixels < 0 || !(still_timeout_s > 0))
     Fail("push experiment config: inconsistent stillness settings");
   if (max_presents < 1) Fail("push experiment config: max_presents must be >= 1");
+  if (main_view != "learned" && main_view != "best_known")
+    Fail("push experiment config: main_view must be learned or best_known, not '", main_view, "'");
   if (!(rolling.axis_m < rolling.free_m)) Fail("push experiment config: rolling thresholds must have axis_m < free_m");
   std::map<std::string, int> seen;
   for (const auto& o : objects)
@@ -82,6 +84,7 @@ PushExperimentConfig ReadPushExperimentConfig(const fs::path& path) {
   r.Read("still_checks", &c.still_checks);
   r.Read("still_timeout_s", &c.still_timeout_s);
   r.Read("max_presents", &c.max_presents);
+  r.Read("main_view", &c.main_view);
   r.Read("rolling_free_m", &c.rolling.free_m);
   r.Read("rolling_axis_m", &c.rolling.axis_m);
   r.Section("caregiver", [&](YamlReader& sub) { c.caregiver.Read(sub); });
@@ -107,6 +110,7 @@ json ToJson(const PushExperimentConfig& c) {
   j["still"] = {{"period_s", c.still_period_s}, {"grey_levels", c.still_grey_levels},
                 {"max_pixels", c.still_max_pixels}, {"checks", c.still_checks}, {"timeout_s", c.still_timeout_s}};
   j["max_presents"] = c.max_presents;
+  j["main_view"] = c.main_view;
   j["rolling_thresholds_m"] = {{"free", c.rolling.free_m}, {"axis", c.rolling.axis_m}};
   j["caregiver"] = {{"teacher", caregiver::TeacherProfileName(c.caregiver.teacher)},
                     {"place_box_m", {c.caregiver.place_x_min, c.caregiver.place_x_max, c.caregiver.place_y_min,
@@ -433,16 +437,21 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
       } else {
         if (!post.scene.single()) rec["post_objects"] = post.scene.objects.size();
         rec["post"] = CandidateJson(*after);
-        // the main view after: the most probable of the object's known views (the view of the
-        // pre image among them), recognised before the post image is learned
+        // the main view after: the view the post image is learned as, by the same rule as at pre
+        // (the object's most probable view when it reaches the new-view likelihood, else the new
+        // view the image starts: Fig. 7b of the paper counts a new view as a change). The most
+        // probable of the views known before it is learned is kept beside it.
         const appearance::LowLevelFeatures post_input = model.Extract(AppearanceInputOf(post.frame, *after));
         const appearance::Recognition recognised = model.RecognizeLabel(post_input, id);
         const bool known = !recognised.unknown && !recognised.views.empty();
-        const uint32_t post_main = known ? recognised.views[0].view : 0;
+        const uint32_t best_known = known ? recognised.views[0].view : 0;
         const appearance::LearnOutcome post_view = model.Learn(post_input, id);
         rec["post"]["view"] = ViewJson(post_view);
-        rec["post"]["main_view"] = known ? json(post_main) : json(nullptr);
-        rec["post"]["main_view_likelihood"] = known ? recognised.views[0].likelihood : 0.0;
+        rec["post"]["main_view"] = config.main_view == "best_known" ? (known ? json(best_known) : json(nullptr))
+                                   : post_view.learned                ? json(post_view.view)
+                                                                      : json(nullptr);
+        rec["post"]["best_known_view"] = known ? json(best_known) : json(nullptr);
+        rec["post"]["best_known_likelihood"] = known ? recognised.views[0].likelihood : 0.0;
         // how well the post image still matches the view of the pre image (0 when that view is
         // not among the ranked ones)
         double pre_view_likelihood = 0;
@@ -452,7 +461,11 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
         if (post.truth && post.truth->visible_centroid) rec["post"]["true_centroid"] = VecJson(*post.truth->visible_centroid);
         const Vec3 d = after->centroid_robot - before->centroid_robot;
         rec["displacement"] = VecJson(d);
-        rec["view_changed"] = !known || post_main != pre_view.view;
+        const bool learned_changed = !post_view.learned || post_view.view != pre_view.view;
+        const bool best_known_changed = !known || best_known != pre_view.view;
+        rec["learned_view_changed"] = learned_changed;
+        rec["best_known_view_changed"] = best_known_changed;
+        rec["view_changed"] = config.main_view == "best_known" ? best_known_changed : learned_changed;
         if (pre.truth && post.truth && pre.truth->visible_centroid && post.truth->visible_centroid)
           rec["true_displacement"] = VecJson(*post.truth->visible_centroid - *pre.truth->visible_centroid);
         measured = pre_view.learned && post_view.learned;
@@ -537,6 +550,18 @@ json SummariseObjectTrials(const json& trials, const RollingThresholds& threshol
   put("y", s.dy);
   put("z", s.dz);
   j["view_change_rate"] = s.view_change_rate;
+  {
+    // both rules of the main view after the push (PushExperimentConfig::main_view), side by side
+    int measured = 0, learned = 0, best_known = 0;
+    for (const json& t : trials) {
+      if (!t.value("measured", false) || !t.contains("learned_view_changed")) continue;
+      ++measured;
+      learned += t["learned_view_changed"].get<bool>();
+      best_known += t["best_known_view_changed"].get<bool>();
+    }
+    j["view_change_rate_by_rule"] = {{"learned", measured ? static_cast<double>(learned) / measured : 0.0},
+                                     {"best_known", measured ? static_cast<double>(best_known) / measured : 0.0}};
+  }
   j["topple_rate"] = s.topple_rate;
   j["n_views"] = trials.empty() ? 0 : trials.back().value("n_views", 0);
   j["rolling_class"] = RollingClassName(s.rolling);
@@ -711,7 +736,8 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
   // trials.csv: one row per push, the perceived measurements and, for validation, the true ones
   std::ostringstream tc;
   tc << "object,trial,side,measured,pre_x,pre_y,pre_z,post_x,post_y,post_z,dx,dy,dz,pre_view,post_view,"
-        "post_main_view,post_main_likelihood,post_pre_view_likelihood,view_changed,new_view,n_views,push_contact,"
+        "post_best_known_view,post_best_known_likelihood,post_pre_view_likelihood,view_changed,best_known_view_changed,"
+        "new_view,n_views,push_contact,"
         "push_reflex,true_dx,true_dy,true_dz,true_rotation_deg,true_tilt_deg,axis_to_push_deg,elongation,note\n";
   for (const json& t : all_trials) {
     auto v3 = [&](const json& p, const char* key) {
@@ -723,15 +749,17 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
       return j.contains(key) ? std::to_string(j[key].get<double>()) : std::string();
     };
     auto num = [&](const char* key) { return num_of(t, key); };
+    auto flag = [&](const char* key) { return t.contains(key) ? (t[key].get<bool>() ? "1" : "0") : ""; };
     const json pre = t.value("pre", json::object()), post = t.value("post", json::object());
     tc << t["object"].get<std::string>() << "," << t["trial"] << "," << t.value("side", "") << ","
        << (t.value("measured", false) ? 1 : 0) << v3(pre, "centroid") << v3(post, "centroid") << v3(t, "displacement")
        << "," << (pre.contains("view") ? std::to_string(pre["view"]["view"].get<int>()) : "") << ","
        << (post.contains("view") ? std::to_string(post["view"]["view"].get<int>()) : "") << ","
-       << (post.contains("main_view") && !post["main_view"].is_null() ? std::to_string(post["main_view"].get<int>())
-                                                                       : "")
-       << "," << num_of(post, "main_view_likelihood") << "," << num_of(post, "pre_view_likelihood")
-       << "," << (t.contains("view_changed") ? (t["view_changed"].get<bool>() ? "1" : "0") : "") << ","
+       << (post.contains("best_known_view") && !post["best_known_view"].is_null()
+               ? std::to_string(post["best_known_view"].get<int>())
+               : "")
+       << "," << num_of(post, "best_known_likelihood") << "," << num_of(post, "pre_view_likelihood") << ","
+       << flag("view_changed") << "," << flag("best_known_view_changed") << ","
        << (post.contains("view") ? (post["view"]["new_view"].get<bool>() ? "1" : "0") : "") << "," << t["n_views"]
        << "," << (t.contains("push") ? (t["push"]["contact"].get<bool>() ? "1" : "0") : "") << ","
        << (t.contains("push") ? t["push"]["reflex"].get<std::string>() : "") << v3(t, "true_displacement") << ","
@@ -769,9 +797,13 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
   md << "\nThe main view before a push is the view its pre image is learned as (the object's most probable "
         "view when its likelihood reaches the new-view likelihood, "
      << config.appearance.recognition.new_view_likelihood
-     << ", else a new view); after the push, the most probable of the object's views for the post image, "
-        "recognised before it is learned. Each object has its own appearance model; views counts its views at the "
-        "end.\n";
+     << ", else a new view); after the push, "
+     << (config.main_view == "best_known"
+             ? "the most probable of the object's views known before the post image is learned (`main_view: "
+               "best_known`)"
+             : "the view the post image is learned as, by the same rule (a post image that starts a new view "
+               "changed it, as in the paper's Fig. 7b)")
+     << ". Each object has its own appearance model; views counts its views at the end.\n";
   md << "\nPaper (§III-A, Fig. 9, 13): z displacement negligible; the red bear's main view changes in < 5 % of "
         "pushes, the train's, chicken's and cubes' in > 60 %, the gray dog's and the bottle's in 20–30 %; median "
         "y displacement > 0.3 m: spherical (rolls), 0.15–0.3 m: cylinder or wheels (rolls along an axis), "

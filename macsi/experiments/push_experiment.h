@@ -69,6 +69,14 @@ struct PushExperimentConfig {
   /// Presentations asked of the caregiver at most per trial (when the robot does not see the
   /// object alone on the table after one).
   int max_presents = 3;
+  /// Which view counts as the main view after the push, compared with the view the pre image is
+  /// learned as: "learned" (the default), the view the post image is learned as by the same
+  /// rule (the most probable of the object's views when it reaches the new-view likelihood, else
+  /// the new view it starts: the paper's Fig. 7b counts a new view as a change); "best_known",
+  /// the most probable of the views known before the post image is learned, however weakly it
+  /// matches (a post image that starts a new view counts as unchanged when the pre image's view
+  /// is still its best). Every push records both in trials.json.
+  std::string main_view = "learned";
   RollingThresholds rolling;
   /// The appearance module's defaults but for recognition.new_view_likelihood, 0.10 instead of
   /// 0.25: an image of the same side of a toy slid or turned on the table matches the view

@@ -112,22 +112,35 @@ TEST_F(PushExperimentTest, TwoRunsAgreeAndTheResultsHoldWhatTheFiguresRead) {
   };
   EXPECT_EQ(lines(*root_ / "a" / "trials.csv"), 1 + 4);
   EXPECT_EQ(lines(*root_ / "a" / "objects.csv"), 1 + 2);
-  // each measured push says how well its post image still matches the pre image's view: the
-  // main view's likelihood when the main view did not change, at most that when it did
+  // each measured push records both rules of the main view after it: the view the post image is
+  // learned as (the default) and the most probable of the views known before, and how well the
+  // post image still matches the pre image's view (at most as well as its most probable view)
   for (const std::string& id : c.objects) {
     for (const json& t : Trials(*root_ / "a", id)) {
       if (!t.value("measured", false)) continue;
-      const double pre_view = t["post"]["pre_view_likelihood"].get<double>();
-      const double main_view = t["post"]["main_view_likelihood"].get<double>();
+      const json& post = t["post"];
+      const double pre_view = post["pre_view_likelihood"].get<double>();
       EXPECT_GE(pre_view, 0.0) << id;
-      if (t["post"]["main_view"].is_null()) continue;  // unknown: no main view after
-      EXPECT_LE(pre_view, main_view) << id;
+      EXPECT_EQ(t["view_changed"], t["learned_view_changed"]) << id;
+      EXPECT_EQ(post["main_view"], post["view"]["view"]) << id;
+      // a post image that starts a new view changed the main view
+      if (post["view"]["new_view"].get<bool>()) EXPECT_TRUE(t["view_changed"].get<bool>()) << id;
+      // the learned rule counts every change the other does
+      if (t["best_known_view_changed"].get<bool>()) EXPECT_TRUE(t["view_changed"].get<bool>()) << id;
+      if (post["best_known_view"].is_null()) continue;  // unknown: no best known view
+      EXPECT_LE(pre_view, post["best_known_likelihood"].get<double>()) << id;
       if (!t["view_changed"].get<bool>()) {
-        EXPECT_EQ(pre_view, main_view) << id;
+        EXPECT_EQ(post["best_known_view"], t["pre"]["view"]["view"]) << id;
+        EXPECT_EQ(pre_view, post["best_known_likelihood"].get<double>()) << id;
       }
     }
   }
-  EXPECT_NE(ReadFile(*root_ / "a" / "trials.csv").find("post_main_view,post_main_likelihood,post_pre_view_likelihood"),
+  for (const std::string& id : c.objects) {
+    const json& rates = a["objects"][id]["view_change_rate_by_rule"];
+    EXPECT_EQ(rates["learned"], a["objects"][id]["view_change_rate"]) << id;
+    EXPECT_LE(rates["best_known"].get<double>(), rates["learned"].get<double>()) << id;
+  }
+  EXPECT_NE(ReadFile(*root_ / "a" / "trials.csv").find("post_best_known_view,post_best_known_likelihood,post_pre_view_likelihood,view_changed,best_known_view_changed"),
             std::string::npos);
   const std::string report = ReadFile(*root_ / "a" / "report.md");
   EXPECT_NE(report.find("paper"), std::string::npos);
@@ -178,6 +191,25 @@ TEST_F(PushExperimentTest, AppearanceMapStartsFromTheExperimentsDefaults) {
   const fs::path b = *root_ / "appearance_b.yaml";
   WriteFileAtomic(b, "appearance:\n  recognition:\n    new_view_likelihood: 0.3\n");
   EXPECT_EQ(ReadPushExperimentConfig(b).appearance.recognition.new_view_likelihood, 0.3);
+}
+
+// The rule of the main view after a push is read from the config and checked.
+TEST_F(PushExperimentTest, MainViewRuleIsReadAndChecked) {
+  EXPECT_EQ(PushExperimentConfig{}.main_view, "learned");
+  fs::create_directories(*root_);
+  const fs::path a = *root_ / "main_view_a.yaml";
+  WriteFileAtomic(a, "main_view: best_known\n");
+  const PushExperimentConfig ca = ReadPushExperimentConfig(a);
+  EXPECT_EQ(ca.main_view, "best_known");
+  EXPECT_NO_THROW(ca.Validate());
+  PushExperimentConfig bad;
+  bad.main_view = "argmax";
+  try {
+    bad.Validate();
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("main_view must be learned or best_known"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(PushExperimentTest, AnObjectRollingHalfAMetreStaysOnTheTableAndInView) {
