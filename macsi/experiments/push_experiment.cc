@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -122,6 +123,21 @@ json ToJson(const PushExperimentConfig& c) {
 // ---- one object's pushes ----
 
 namespace {
+
+/// Where two configs (as JSON) first differ, as a dotted key ("caregiver.teacher"), so that a
+/// refusal to resume with another configuration names what differs; "" when they are equal.
+std::string FirstDifference(const json& a, const json& b, const std::string& prefix = "") {
+  if (!a.is_object() || !b.is_object()) return a == b ? "" : (prefix.empty() ? "the whole config" : prefix);
+  std::set<std::string> keys;
+  for (const auto& [k, v] : a.items()) keys.insert(k);
+  for (const auto& [k, v] : b.items()) keys.insert(k);
+  for (const std::string& k : keys) {
+    const std::string path = prefix.empty() ? k : prefix + "." + k;
+    if (!a.contains(k) || !b.contains(k)) return path;
+    if (a[k] != b[k]) return FirstDifference(a[k], b[k], path);
+  }
+  return "";
+}
 
 json VecJson(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 Vec3 JsonVec(const json& j) { return Vec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>()); }
@@ -301,7 +317,10 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
     const RunFiles::State saved = files.LoadState();
     const json& loop = saved.loop;
     if (loop.at("config") != config_json)
-      Fail(dir.string(), ": the saved run has another configuration than this one; give the same options");
+      Fail(dir.string(), ": the saved run has another configuration than this one (first difference: ",
+           FirstDifference(loop.at("config"), config_json),
+           "); give the same options, or start it anew in another folder (a run made by another version "
+           "of macsi may lack a key this one has)");
     world->RestoreState(saved.world);
     model = appearance::AppearanceModel::Deserialize(saved.appearance, (dir / "state").string());
     caregiver_state = saved.caregiver;
@@ -888,7 +907,9 @@ void RunPushWorker(const PushExperimentConfig& config, const std::string& id, co
   json mine = ToJson(config), theirs = json::parse(ReadFile(study_file)).at("config");
   mine.erase("objects");
   theirs.erase("objects");
-  if (mine != theirs) Fail("push worker: the configuration differs from the study's (", study_file.string(), ")");
+  if (mine != theirs)
+    Fail("push worker: the configuration differs from the study's (", study_file.string(),
+         "; first difference: ", FirstDifference(theirs, mine), ")");
   RunPushObject(config, id, out / "objects" / id, truth, true, {}, save_frames);
 }
 
@@ -911,7 +932,9 @@ json RunPushExperiment(const PushExperimentConfig& config_in, const PushRunOptio
     const json s = json::parse(ReadFile(study_file));
     if (s.at("config") != ToJson(config))
       Fail(out.string(), ": the study there has another configuration (", study_file.string(),
-           "); give the same options to resume it");
+           "; first difference: ", FirstDifference(s.at("config"), ToJson(config)),
+           "); give the same options to resume it, or start it anew in another folder (a study made by another "
+           "version of macsi may lack a key this one has)");
     wall_before = s.value("wall_s", 0.0);
   }
   auto wall_now = [&] {

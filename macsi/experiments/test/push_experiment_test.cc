@@ -140,7 +140,9 @@ TEST_F(PushExperimentTest, TwoRunsAgreeAndTheResultsHoldWhatTheFiguresRead) {
     EXPECT_EQ(rates["learned"], a["objects"][id]["view_change_rate"]) << id;
     EXPECT_LE(rates["best_known"].get<double>(), rates["learned"].get<double>()) << id;
   }
-  EXPECT_NE(ReadFile(*root_ / "a" / "trials.csv").find("post_best_known_view,post_best_known_likelihood,post_pre_view_likelihood,view_changed,best_known_view_changed"),
+  EXPECT_NE(ReadFile(*root_ / "a" / "trials.csv")
+                .find("post_best_known_view,post_best_known_likelihood,post_pre_view_likelihood,view_changed,"
+                      "best_known_view_changed"),
             std::string::npos);
   const std::string report = ReadFile(*root_ / "a" / "report.md");
   EXPECT_NE(report.find("paper"), std::string::npos);
@@ -173,7 +175,12 @@ TEST_F(PushExperimentTest, ResumedRunEqualsUninterrupted) {
   // another configuration cannot resume the run
   PushExperimentConfig other = c;
   other.stroke_m = 0.05;
-  EXPECT_THROW(RunPushObject(other, "green_box", cut, TrueLookOf, true), Error);
+  try {
+    RunPushObject(other, "green_box", cut, TrueLookOf, true);
+    ADD_FAILURE() << "resumed with another configuration";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("first difference: stroke_m"), std::string::npos) << e.what();
+  }
 }
 
 // The experiment's own new-view likelihood survives an appearance map that does not set it, and
