@@ -465,11 +465,12 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
         const bool known = !recognised.unknown && !recognised.views.empty();
         const uint32_t best_known = known ? recognised.views[0].view : 0;
         const appearance::LearnOutcome post_view = model.Learn(post_input, id);
+        const bool by_best_known = config.main_view == "best_known";
+        const json learned_json = post_view.learned ? json(post_view.view) : json(nullptr);
+        const json best_known_json = known ? json(best_known) : json(nullptr);
         rec["post"]["view"] = ViewJson(post_view);
-        rec["post"]["main_view"] = config.main_view == "best_known" ? (known ? json(best_known) : json(nullptr))
-                                   : post_view.learned                ? json(post_view.view)
-                                                                      : json(nullptr);
-        rec["post"]["best_known_view"] = known ? json(best_known) : json(nullptr);
+        rec["post"]["main_view"] = by_best_known ? best_known_json : learned_json;
+        rec["post"]["best_known_view"] = best_known_json;
         rec["post"]["best_known_likelihood"] = known ? recognised.views[0].likelihood : 0.0;
         // how well the post image still matches the view of the pre image (0 when that view is
         // not among the ranked ones)
@@ -484,7 +485,7 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
         const bool best_known_changed = !known || best_known != pre_view.view;
         rec["learned_view_changed"] = learned_changed;
         rec["best_known_view_changed"] = best_known_changed;
-        rec["view_changed"] = config.main_view == "best_known" ? best_known_changed : learned_changed;
+        rec["view_changed"] = by_best_known ? best_known_changed : learned_changed;
         if (pre.truth && post.truth && pre.truth->visible_centroid && post.truth->visible_centroid)
           rec["true_displacement"] = VecJson(*post.truth->visible_centroid - *pre.truth->visible_centroid);
         measured = pre_view.learned && post_view.learned;
