@@ -251,6 +251,38 @@ TEST(ExecutorTest, APushHighOnTheStandingCubesTipsThemOverAndALowOneSlidesThem) 
   }
 }
 
+TEST(ExecutorTest, APushSlidesTheSittingBearWithoutSpinningIt) {
+  // the plush grips the hard backs of the fingers (its contacts take its own friction): pushed
+  // at eight headings it goes along with the hand and turns little. As a hard toy of its shape
+  // it slid along the hand and spun about the contact point: here it then moved 0.049 m along
+  // +y and turned 12.8 degrees in the mean, up to 27.3. Facing the hand, its legs jam under it
+  // and the contact reflex may end the stroke early, as it does for a hard toy.
+  double sum_dy = 0, sum_turn = 0, max_turn = 0;
+  const int n = 8;
+  for (int k = 0; k < n; ++k) {
+    const double yaw = -M_PI + k * 2 * M_PI / n;
+    Rig rig(OneObject("red_bear", 0.38, -0.09, yaw, k + 1));
+    rig.world->StepFor(0.5);
+    const Vec3 before = rig.ObjectPosition("red_bear");
+    const double yaw_before = YawOf(sim::ground_truth::ObjectStateOf(*rig.world, "red_bear").pose.linear());
+    const ActionOutcome o = rig.executor->Execute(Request("push_left", rig.Target("red_bear")));
+    rig.world->StepFor(1.0);
+    ASSERT_TRUE(o.push.contact) << "heading " << yaw;
+    const Vec3 d = rig.ObjectPosition("red_bear") - before;
+    EXPECT_GE(d.y(), 0.015) << "heading " << yaw << ": " << d.transpose();
+    EXPECT_GT(UpInObject(*rig.world, "red_bear").z(), 0.9) << "heading " << yaw << ": the bear fell over";
+    const double turn_deg =
+        std::fabs(std::remainder(YawOf(sim::ground_truth::ObjectStateOf(*rig.world, "red_bear").pose.linear()) - yaw_before,
+                                 2 * M_PI)) * 180 / M_PI;
+    sum_dy += d.y();
+    sum_turn += turn_deg;
+    max_turn = std::max(max_turn, turn_deg);
+  }
+  EXPECT_GE(sum_dy / n, 0.06) << "mean displacement along +y, m";
+  EXPECT_LT(sum_turn / n, 10.0) << "mean turn, degrees";
+  EXPECT_LT(max_turn, 20.0) << "largest turn, degrees";
+}
+
 TEST(ExecutorTest, UnreachableTargetSaysSoInBoundedTime) {
   Rig rig(OneObject("green_box", 0.34, -0.06));
   for (const Vec3& far : {Vec3(0.9, -0.1, 0.05), Vec3(0.3, -0.7, 0.1), Vec3(0.3, 0.0, 0.9)}) {
