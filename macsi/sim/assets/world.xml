@@ -38,7 +38,8 @@
       <!-- the hard plastic backs of the fingers, a millimetre proud of the rubber pads: the face
            a closed hand pushes with. Their friction (priority over the object's) is that of
            plastic, and they do not resist rolling, so a ball or a lying can rolls off them
-           rather than being dragged. Not drawn. -->
+           rather than being dragged. A soft toy whose fabric grips them (the plush bear) gives
+           its geoms a higher priority to keep its own friction. Not drawn. -->
       <default class="shell">
         <geom contype="4" conaffinity="3" condim="3" friction="0.3 0.005 0.0001" priority="1" group="3" rgba="0 0 0 0" mass="0"/>
       </default>
