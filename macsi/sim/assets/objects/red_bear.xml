@@ -10,9 +10,9 @@
      (1.0, torsional 0.02, rolling 0.003, all six contact dimensions) against the hands as well:
      the robot's closed hand pushes with the hard plastic backs of its fingers (priority 1,
      friction 0.3, no torsion; right for a can or a ball, which roll off them), against which the
-     bear slid and spun about the contact point like a hard toy. With the fabric's grip, experiment
-     III-A (seeds 1-5) turns it by 8 degrees in the median instead of 13 (upper quartile 14
-     instead of 21). -->
+     bear slid and spun about the contact point like a hard toy. With the fabric's grip, a push
+     of experiment III-A (seeds 1-5) turns it by 7 degrees in the median instead of 13 (upper
+     quartile 11 instead of 21), and its main view changes in 10 % of the pushes instead of 17 %. -->
 <mujoco model="red_bear">
   <asset>
     <texture name="red_bear_tufts" type="cube" builtin="flat" rgb1="0.75 0.12 0.12" rgb2="0.75 0.12 0.12" mark="random" random="0.25" markrgb="0.35 0.03 0.03" width="16" height="16"/>
