@@ -595,6 +595,16 @@ json SummariseObjectTrials(const json& trials, const RollingThresholds& threshol
   }
   j["lost_at_post"] = lost;       // out of the sensor's view after the push
   j["not_alone_at_pre"] = unseen;  // not seen alone on the table before it (no push)
+  {
+    // strokes the hand's contact reflex ended early (the force at the hand jumped), of the pushes made
+    int pushes = 0, reflexes = 0;
+    for (const json& t : trials) {
+      if (!t.contains("push")) continue;
+      ++pushes;
+      reflexes += t["push"].value("reflex", "") == "contact";
+    }
+    j["contact_reflex_rate"] = pushes ? static_cast<double>(reflexes) / pushes : 0.0;
+  }
   j["perceived_vs_true_error_m"] = {{"x", s.perceived_vs_true_error.x()},
                                     {"y", s.perceived_vs_true_error.y()},
                                     {"z", s.perceived_vs_true_error.z()},
@@ -856,6 +866,11 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
   for (const std::string& id : ids)
     if (objects.contains(id) && objects[id]["lost_at_post"].get<int>() > 0)
       md << " " << objects[id]["name"].get<std::string>() << " " << objects[id]["lost_at_post"] << ";";
+  md << "\n\nStrokes the hand's contact reflex ended early (the external force at the hand jumped):";
+  for (const std::string& id : ids)
+    if (objects.contains(id) && objects[id].value("contact_reflex_rate", 0.0) > 0)
+      md << " " << objects[id]["name"].get<std::string>() << " "
+         << Fixed(100 * objects[id]["contact_reflex_rate"].get<double>(), 0) << " %;";
   md << "\n\nToppling or standing up (|Δz| > " << kToppleDz << " m):";
   for (const std::string& id : ids)
     if (objects.contains(id) && objects[id]["topple_rate"].get<double>() > 0)

@@ -78,6 +78,10 @@ TEST_F(PushExperimentTest, TwoRunsAgreeAndTheResultsHoldWhatTheFiguresRead) {
     EXPECT_EQ(o["trials"], 2) << id;
     EXPECT_EQ(o["measured"], 2) << id;
     EXPECT_GE(o["n_views"].get<int>(), 1) << id;
+    // the share of strokes the contact reflex ended early, of the pushes made
+    ASSERT_TRUE(o.contains("contact_reflex_rate")) << id;
+    EXPECT_GE(o["contact_reflex_rate"].get<double>(), 0.0) << id;
+    EXPECT_LE(o["contact_reflex_rate"].get<double>(), 1.0) << id;
     // the push moved the object left, and the robot measured it as the ground truth does
     EXPECT_GT(o["median_dy"].get<double>(), 0.03) << id;
     EXPECT_LT(o["perceived_vs_true_error_m"]["x"].get<double>(), 0.01) << id;
@@ -124,9 +128,13 @@ TEST_F(PushExperimentTest, TwoRunsAgreeAndTheResultsHoldWhatTheFiguresRead) {
       EXPECT_EQ(t["view_changed"], t["learned_view_changed"]) << id;
       EXPECT_EQ(post["main_view"], post["view"]["view"]) << id;
       // a post image that starts a new view changed the main view
-      if (post["view"]["new_view"].get<bool>()) EXPECT_TRUE(t["view_changed"].get<bool>()) << id;
+      if (post["view"]["new_view"].get<bool>()) {
+        EXPECT_TRUE(t["view_changed"].get<bool>()) << id;
+      }
       // the learned rule counts every change the other does
-      if (t["best_known_view_changed"].get<bool>()) EXPECT_TRUE(t["view_changed"].get<bool>()) << id;
+      if (t["best_known_view_changed"].get<bool>()) {
+        EXPECT_TRUE(t["view_changed"].get<bool>()) << id;
+      }
       if (post["best_known_view"].is_null()) continue;  // unknown: no best known view
       EXPECT_LE(pre_view, post["best_known_likelihood"].get<double>()) << id;
       if (!t["view_changed"].get<bool>()) {
