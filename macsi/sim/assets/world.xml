@@ -38,8 +38,8 @@
       <!-- the hard plastic backs of the fingers, a millimetre proud of the rubber pads: the face
            a closed hand pushes with. Their friction (priority over the object's) is that of
            plastic, and they do not resist rolling, so a ball or a lying can rolls off them
-           rather than being dragged. A soft toy whose fabric grips them (the plush bear) gives
-           its geoms a higher priority to keep its own friction. Not drawn. -->
+           rather than being dragged. A soft toy whose fabric grips them (the plush bear) is of
+           the `plush` object class below, whose higher priority keeps its own friction. Not drawn. -->
       <default class="shell">
         <geom contype="4" conaffinity="3" condim="3" friction="0.3 0.005 0.0001" priority="1" group="3" rgba="0 0 0 0" mass="0"/>
       </default>
@@ -53,6 +53,11 @@
     </default>
     <default class="object">
       <geom contype="2" conaffinity="31" condim="6" friction="0.6 0.005 0.001" solref="0.005 1"/>
+      <!-- a plush toy's fabric grips what it touches: its geoms keep their own friction (priority
+           over the fingers' backs) -->
+      <default class="plush">
+        <geom friction="1.0 0.02 0.003" priority="2"/>
+      </default>
     </default>
     <default class="visual">
       <geom contype="0" conaffinity="0" group="1"/>

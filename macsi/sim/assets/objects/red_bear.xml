@@ -6,7 +6,7 @@
      the same side seen again after a push matched its own view with a likelihood of about 0.1,
      views split (34 views of 60 images) and the main view "changed" in a third of the pushes,
      though only 2 of 30 turned the bear by more than 30 degrees.
-     Its collision geoms take priority 2 in every contact, so the plush keeps its own friction
+     Its geoms are of the world's `plush` class: priority 2 in every contact, so the plush keeps its own friction
      (1.0, torsional 0.02, rolling 0.003, all six contact dimensions) against the hands as well:
      the robot's closed hand pushes with the hard plastic backs of its fingers (priority 1,
      friction 0.3, no torsion; right for a can or a ball, which roll off them), against which the
@@ -20,20 +20,20 @@
     <material name="red_bear_muzzle" rgba="0.95 0.8 0.7 1" specular="0.02"/>
     <material name="red_bear_eye" rgba="0.05 0.05 0.05 1"/>
   </asset>
-  <body name="red_bear" childclass="object">
+  <body name="red_bear" childclass="plush">
     <inertial pos="0.018 0 0.045" mass="0.25" diaginertia="0.0005 0.0005 0.0004"/>
-    <geom name="red_bear_body" type="ellipsoid" pos="0 0 0.058" size="0.045 0.05 0.058" material="red_bear_plush" friction="1.0 0.02 0.003" priority="2"/>
-    <geom name="red_bear_seat" type="cylinder" pos="0.01 0 0.008" size="0.042 0.008" material="red_bear_plush" friction="1.0 0.02 0.003" priority="2"/>
-    <geom name="red_bear_head" type="sphere" pos="0.005 0 0.145" size="0.042" material="red_bear_plush" friction="1.0 0.02 0.003" priority="2"/>
-    <geom name="red_bear_muzzle" type="sphere" pos="0.04 0 0.138" size="0.016" material="red_bear_muzzle" friction="1.0 0.02 0.003" priority="2"/>
-    <geom name="red_bear_ear_l" type="sphere" pos="0 0.032 0.18" size="0.015" material="red_bear_plush" friction="1.0 0.02 0.003" priority="2"/>
-    <geom name="red_bear_ear_r" type="sphere" pos="0 -0.032 0.18" size="0.015" material="red_bear_plush" friction="1.0 0.02 0.003" priority="2"/>
+    <geom name="red_bear_body" type="ellipsoid" pos="0 0 0.058" size="0.045 0.05 0.058" material="red_bear_plush"/>
+    <geom name="red_bear_seat" type="cylinder" pos="0.01 0 0.008" size="0.042 0.008" material="red_bear_plush"/>
+    <geom name="red_bear_head" type="sphere" pos="0.005 0 0.145" size="0.042" material="red_bear_plush"/>
+    <geom name="red_bear_muzzle" type="sphere" pos="0.04 0 0.138" size="0.016" material="red_bear_muzzle"/>
+    <geom name="red_bear_ear_l" type="sphere" pos="0 0.032 0.18" size="0.015" material="red_bear_plush"/>
+    <geom name="red_bear_ear_r" type="sphere" pos="0 -0.032 0.18" size="0.015" material="red_bear_plush"/>
     <geom name="red_bear_eye_l" class="visual" type="sphere" pos="0.037 0.016 0.155" size="0.005" material="red_bear_eye"/>
     <geom name="red_bear_eye_r" class="visual" type="sphere" pos="0.037 -0.016 0.155" size="0.005" material="red_bear_eye"/>
     <geom name="red_bear_belly" class="visual" type="ellipsoid" pos="0.028 0 0.055" size="0.02 0.03 0.035" material="red_bear_muzzle"/>
-    <geom name="red_bear_arm_l" type="capsule" fromto="0.01 0.045 0.085 0.035 0.055 0.045" size="0.014" material="red_bear_plush" friction="1.0 0.02 0.003" priority="2"/>
-    <geom name="red_bear_arm_r" type="capsule" fromto="0.01 -0.045 0.085 0.035 -0.055 0.045" size="0.014" material="red_bear_plush" friction="1.0 0.02 0.003" priority="2"/>
-    <geom name="red_bear_leg_l" type="capsule" fromto="0.01 0.028 0.016 0.06 0.032 0.016" size="0.016" material="red_bear_plush" friction="1.0 0.02 0.003" priority="2"/>
-    <geom name="red_bear_leg_r" type="capsule" fromto="0.01 -0.028 0.016 0.06 -0.032 0.016" size="0.016" material="red_bear_plush" friction="1.0 0.02 0.003" priority="2"/>
+    <geom name="red_bear_arm_l" type="capsule" fromto="0.01 0.045 0.085 0.035 0.055 0.045" size="0.014" material="red_bear_plush"/>
+    <geom name="red_bear_arm_r" type="capsule" fromto="0.01 -0.045 0.085 0.035 -0.055 0.045" size="0.014" material="red_bear_plush"/>
+    <geom name="red_bear_leg_l" type="capsule" fromto="0.01 0.028 0.016 0.06 0.032 0.016" size="0.016" material="red_bear_plush"/>
+    <geom name="red_bear_leg_r" type="capsule" fromto="0.01 -0.028 0.016 0.06 -0.032 0.016" size="0.016" material="red_bear_plush"/>
   </body>
 </mujoco>
