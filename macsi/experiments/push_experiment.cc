@@ -587,24 +587,20 @@ json SummariseObjectTrials(const json& trials, const RollingThresholds& threshol
   j["rolling_class"] = RollingClassName(s.rolling);
   j["trials"] = s.trials;
   j["measured"] = s.measured;
-  int lost = 0, unseen = 0;
+  int lost = 0, unseen = 0, pushes = 0, reflexes = 0;
   for (const json& t : trials) {
     const std::string note = t.value("note", "");
     lost += note == "no object seen at post";
     unseen += note.rfind("no object seen at pre", 0) == 0 || note.rfind("several objects seen at pre", 0) == 0;
-  }
-  j["lost_at_post"] = lost;       // out of the sensor's view after the push
-  j["not_alone_at_pre"] = unseen;  // not seen alone on the table before it (no push)
-  {
-    // strokes the hand's contact reflex ended early (the force at the hand jumped), of the pushes made
-    int pushes = 0, reflexes = 0;
-    for (const json& t : trials) {
-      if (!t.contains("push")) continue;
+    if (t.contains("push")) {
       ++pushes;
       reflexes += t["push"].value("reflex", "") == "contact";
     }
-    j["contact_reflex_rate"] = pushes ? static_cast<double>(reflexes) / pushes : 0.0;
   }
+  j["lost_at_post"] = lost;       // out of the sensor's view after the push
+  j["not_alone_at_pre"] = unseen;  // not seen alone on the table before it (no push)
+  // strokes the hand's contact reflex ended early (the force at the hand jumped), of the pushes made
+  j["contact_reflex_rate"] = pushes ? static_cast<double>(reflexes) / pushes : 0.0;
   j["perceived_vs_true_error_m"] = {{"x", s.perceived_vs_true_error.x()},
                                     {"y", s.perceived_vs_true_error.y()},
                                     {"z", s.perceived_vs_true_error.z()},

@@ -78,10 +78,16 @@ TEST_F(PushExperimentTest, TwoRunsAgreeAndTheResultsHoldWhatTheFiguresRead) {
     EXPECT_EQ(o["trials"], 2) << id;
     EXPECT_EQ(o["measured"], 2) << id;
     EXPECT_GE(o["n_views"].get<int>(), 1) << id;
-    // the share of strokes the contact reflex ended early, of the pushes made
-    ASSERT_TRUE(o.contains("contact_reflex_rate")) << id;
-    EXPECT_GE(o["contact_reflex_rate"].get<double>(), 0.0) << id;
-    EXPECT_LE(o["contact_reflex_rate"].get<double>(), 1.0) << id;
+    // the share of strokes the contact reflex ended early, of the pushes made: the per-push
+    // outcomes counted
+    int pushes = 0, reflexes = 0;
+    for (const json& t : Trials(*root_ / "a", id)) {
+      if (!t.contains("push")) continue;
+      ++pushes;
+      reflexes += t["push"]["reflex"] == "contact";
+    }
+    ASSERT_GT(pushes, 0) << id;
+    EXPECT_DOUBLE_EQ(o.at("contact_reflex_rate").get<double>(), static_cast<double>(reflexes) / pushes) << id;
     // the push moved the object left, and the robot measured it as the ground truth does
     EXPECT_GT(o["median_dy"].get<double>(), 0.03) << id;
     EXPECT_LT(o["perceived_vs_true_error_m"]["x"].get<double>(), 0.01) << id;
