@@ -265,6 +265,17 @@ json CandidateJson(const ObjectCandidate& o) {
           {"touches_border", o.touches_border}};
 }
 
+// Validation only: how much of the object's true pixels perception's mask holds (recall) and
+// how much of the mask is the object (precision).
+void AddMaskScore(const ObjectCandidate& o, const std::optional<TrueObjectLook>& truth, json* rec) {
+  if (!truth || truth->mask.empty()) return;
+  const int both = cv::countNonZero(o.mask & truth->mask);
+  const int in_truth = cv::countNonZero(truth->mask), in_mask = cv::countNonZero(o.mask);
+  (*rec)["true_area_px"] = in_truth;
+  (*rec)["true_mask_recall"] = in_truth > 0 ? double(both) / in_truth : 0.0;
+  (*rec)["true_mask_precision"] = in_mask > 0 ? double(both) / in_mask : 0.0;
+}
+
 json ViewJson(const appearance::LearnOutcome& l) {
   return {{"learned", l.learned}, {"view", l.view}, {"new_view", l.new_view}, {"likelihood", l.likelihood}};
 }
@@ -402,6 +413,7 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
       rec["pre_objects"] = pre.scene.objects.size();
     } else {
       rec["pre"] = CandidateJson(*before);
+      AddMaskScore(*before, pre.truth, &rec["pre"]);
       // the main view before: the view the pre image is learned as (the object's most probable
       // view when it reaches the model's new-view likelihood, else a new view)
       const appearance::LearnOutcome pre_view = model.Learn(AppearanceInputOf(pre.frame, *before), id);
@@ -456,6 +468,7 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
       } else {
         if (!post.scene.single()) rec["post_objects"] = post.scene.objects.size();
         rec["post"] = CandidateJson(*after);
+        AddMaskScore(*after, post.truth, &rec["post"]);
         // the main view after: the view the post image is learned as, by the same rule as at pre
         // (the object's most probable view when it reaches the new-view likelihood, else the new
         // view the image starts: Fig. 7b of the paper counts a new view as a change). The most
@@ -605,6 +618,19 @@ json SummariseObjectTrials(const json& trials, const RollingThresholds& threshol
                                     {"y", s.perceived_vs_true_error.y()},
                                     {"z", s.perceived_vs_true_error.z()},
                                     {"n", s.validated}};
+  {
+    // perception's masks at pre and post against the object's true pixels (validation only)
+    std::vector<double> recall, precision;
+    for (const json& t : trials)
+      for (const char* moment : {"pre", "post"})
+        if (t.contains(moment) && t[moment].contains("true_mask_recall")) {
+          recall.push_back(t[moment]["true_mask_recall"].get<double>());
+          precision.push_back(t[moment]["true_mask_precision"].get<double>());
+        }
+    const Quartiles r = QuartilesOf(recall), p = QuartilesOf(precision);
+    j["true_mask"] = {{"recall_median", r.median}, {"recall_q1", r.q1}, {"precision_median", p.median},
+                      {"looks", recall.size()}};
+  }
   // what the object truly did, to read the view changes against (validation only)
   j["true_rotation"] = {{"median_deg", s.true_rotation_median_deg}, {"turn_rate", s.true_turn_rate},
                         {"tilt_rate", s.true_tilt_rate},
@@ -877,6 +903,14 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
      << Fixed(1000 * result["perceived_vs_true_error_m"]["x"].get<double>(), 1) << " mm in x, "
      << Fixed(1000 * result["perceived_vs_true_error_m"]["y"].get<double>(), 1) << " mm in y over " << ex.size()
      << " pushes.";
+  md << " Perception's object masks against the true pixels (pre and post looks), median recall "
+        "(lower quartile) / precision:";
+  for (const std::string& id : ids)
+    if (objects.contains(id) && objects[id].contains("true_mask") && objects[id]["true_mask"]["looks"].get<int>() > 0)
+      md << " " << objects[id]["name"].get<std::string>() << " "
+         << Fixed(100 * objects[id]["true_mask"]["recall_median"].get<double>(), 1) << " ("
+         << Fixed(100 * objects[id]["true_mask"]["recall_q1"].get<double>(), 1) << ") / "
+         << Fixed(100 * objects[id]["true_mask"]["precision_median"].get<double>(), 1) << " %;";
   md << " Perceived vs true long axis (the same principal direction of the true visible surface), median "
         "absolute difference of its angle to the push:";
   for (const std::string& id : ids)

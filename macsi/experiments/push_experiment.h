@@ -29,6 +29,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include "macsi/action/executor.h"
 #include "macsi/body/mujoco_body.h"
@@ -115,6 +116,9 @@ struct TrueObjectLook {
   Pose pose = Pose::Identity();  ///< the object's root body frame in the robot frame
   /// The long axis of the true visible surface, measured as perception measures its own.
   std::optional<TableAxis> axis;
+  /// The object's pixels in the frame (CV_8U, 255 inside; empty when unknown), to score
+  /// perception's mask against.
+  cv::Mat mask;
 };
 using TruthProbe = std::function<TrueObjectLook(const sim::World& world, const RgbdFrame& frame, const std::string& id)>;
 

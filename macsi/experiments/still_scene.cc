@@ -78,6 +78,7 @@ std::vector<perception::StaticSegment> MergeTouching(const std::vector<perceptio
 perception::StaticSegmenterConfig StillSceneSegments() {
   perception::StaticSegmenterConfig c;
   c.grow_iterations = 20;
+  c.min_area_px = 10;
   return c;
 }
 

@@ -17,13 +17,19 @@
 
 namespace macsi::experiments {
 
-/// The static segmenter's defaults but for grow_iterations, 20 instead of 6: a still look at one
-/// object gives the pieces the segmenter cuts off (under its min_area_px) back to the adjacent
-/// part across up to about 20 px. Seen from above, the body of the standing toy chicken between
-/// its head (nearer by 5-9 cm: a depth discontinuity) and its tail is 10-15 px wide at 1 m; with
-/// 6 passes it stayed unlabelled, head and tail were 10-15 px apart, beyond merge_gap_px, and the
-/// chicken was two objects (in half of the chicken's steps of experiment III-B with ten objects).
-/// The tracking pipeline (perception/motion) keeps 6, where a hand often rests beside an object.
+/// The static segmenter's defaults but for two figures, as a still look at one object needs them:
+/// - grow_iterations 20 instead of 6: the pieces the segmenter cuts off go back to the adjacent
+///   part across up to about 20 px. Seen from above, the body of the standing toy chicken between
+///   its head (nearer by 5-9 cm: a depth discontinuity) and its tail is 10-15 px wide at 1 m; with
+///   6 passes it stayed unlabelled, head and tail were 10-15 px apart, beyond merge_gap_px, and the
+///   chicken was two objects (in half of the chicken's steps of experiment III-B with ten objects).
+/// - min_area_px 10 instead of 120: a piece beyond a depth discontinuity is not grown into, so a
+///   piece under min_area_px was dropped. The sitting bear's arms and feet, lower than its belly,
+///   are such pieces (70-300 px with their boundary pixels given back); the bear lost up to an
+///   eighth of its pixels, differently at pre and post. Kept as segments, they join the object by merge_gap_px; what stays alone is
+///   dropped by StillSceneConfig::min_area_px.
+/// The tracking pipeline (perception/motion) keeps the defaults, where a hand often rests beside
+/// an object.
 perception::StaticSegmenterConfig StillSceneSegments();
 
 struct StillSceneConfig {

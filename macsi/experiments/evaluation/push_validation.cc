@@ -12,6 +12,7 @@ TrueObjectLook TrueLookOf(const sim::World& world, const RgbdFrame& frame, const
   look.visible_centroid = gt::VisibleSurfaceCentroid(frame, segmentation, index);
   look.pose = gt::ObjectStateOf(world, id).pose;
   look.axis = TableAxisOf(gt::VisibleSurfacePoints(frame, segmentation, index));
+  look.mask = segmentation == index;
   return look;
 }
 

@@ -92,6 +92,11 @@ TEST_F(PushExperimentTest, TwoRunsAgreeAndTheResultsHoldWhatTheFiguresRead) {
     EXPECT_GT(o["median_dy"].get<double>(), 0.03) << id;
     EXPECT_LT(o["perceived_vs_true_error_m"]["x"].get<double>(), 0.01) << id;
     EXPECT_LT(o["perceived_vs_true_error_m"]["y"].get<double>(), 0.01) << id;
+    // perception's masks at pre and post against the object's true pixels
+    ASSERT_TRUE(o.contains("true_mask")) << id;
+    EXPECT_EQ(o["true_mask"]["looks"], 4) << id;
+    EXPECT_GT(o["true_mask"]["recall_q1"].get<double>(), 0.9) << id;
+    EXPECT_GT(o["true_mask"]["precision_median"].get<double>(), 0.9) << id;
   }
   // a box moves less than 0.15 m under the study's stroke; the ball rolls on off the backs of
   // the fingers when the hand stops, and stays in view
