@@ -25,9 +25,9 @@ namespace macsi::experiments {
 ///   chicken was two objects (in half of the chicken's steps of experiment III-B with ten objects).
 /// - min_area_px 10 instead of 120: a piece beyond a depth discontinuity is not grown into, so a
 ///   piece under min_area_px was dropped. The sitting bear's arms and feet, lower than its belly,
-///   are such pieces (70-300 px with their boundary pixels given back); the bear lost up to an
-///   eighth of its pixels, differently at pre and post. Kept as segments, they join the object by merge_gap_px; what stays alone is
-///   dropped by StillSceneConfig::min_area_px.
+///   are such pieces; the bear lost up to an eighth of its pixels, differently at pre and post.
+///   Kept as segments, they join their object by merge_gap_px; what stays alone is dropped by
+///   StillSceneConfig::min_area_px.
 /// The tracking pipeline (perception/motion) keeps the defaults, where a hand often rests beside
 /// an object.
 perception::StaticSegmenterConfig StillSceneSegments();

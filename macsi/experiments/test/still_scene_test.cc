@@ -46,14 +46,16 @@ double MaskRecall(const sim::World& world, const StillScene& seen, const std::st
   if (!seen.single()) return 0;
   const cv::Mat truth = sim::ground_truth::Segmentation(world, sim::kOverheadCamera) ==
                         sim::ground_truth::ObjectIndex(world, id);
-  return static_cast<double>(cv::countNonZero(truth & seen.single()->mask)) / cv::countNonZero(truth);
+  const int visible = cv::countNonZero(truth);
+  EXPECT_GT(visible, 0) << id << " is not in view";
+  return visible > 0 ? static_cast<double>(cv::countNonZero(truth & seen.single()->mask)) / visible : 0.0;
 }
 
 // The sitting bear seen from above: its arms and feet lie lower than its belly and head, beyond a
 // depth discontinuity, and the segmenter cuts them off as pieces under its 120 px that no growth
-// gives back across the jump. The still look keeps them as segments of their own and
-// merges them into the bear; with the segmenter's 120 px they were dropped, and up to an eighth of
-// the bear with them.
+// gives back across the jump. The still look keeps them as segments of their own and merges them
+// into the bear; with the segmenter's 120 px they were dropped, and up to an eighth of the bear
+// with them.
 TEST(StillSceneTest, ASittingBearKeepsItsArmsAndFeet) {
   const sim::ObjectCatalogue catalogue = sim::ObjectCatalogue::LoadToys(sim::DefaultAssetDir());
   const auto hands = HomeHandPositions(body::MujocoBodyConfig{});
