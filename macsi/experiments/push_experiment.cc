@@ -601,6 +601,7 @@ json SummariseObjectTrials(const json& trials, const RollingThresholds& threshol
   j["trials"] = s.trials;
   j["measured"] = s.measured;
   int lost = 0, unseen = 0, pushes = 0, reflexes = 0;
+  std::vector<double> recall, precision;  // perception's masks against the true pixels (validation)
   for (const json& t : trials) {
     const std::string note = t.value("note", "");
     lost += note == "no object seen at post";
@@ -609,6 +610,11 @@ json SummariseObjectTrials(const json& trials, const RollingThresholds& threshol
       ++pushes;
       reflexes += t["push"].value("reflex", "") == "contact";
     }
+    for (const char* moment : {"pre", "post"})
+      if (t.contains(moment) && t[moment].contains("true_mask_recall")) {
+        recall.push_back(t[moment]["true_mask_recall"].get<double>());
+        precision.push_back(t[moment]["true_mask_precision"].get<double>());
+      }
   }
   j["lost_at_post"] = lost;       // out of the sensor's view after the push
   j["not_alone_at_pre"] = unseen;  // not seen alone on the table before it (no push)
@@ -618,19 +624,10 @@ json SummariseObjectTrials(const json& trials, const RollingThresholds& threshol
                                     {"y", s.perceived_vs_true_error.y()},
                                     {"z", s.perceived_vs_true_error.z()},
                                     {"n", s.validated}};
-  {
-    // perception's masks at pre and post against the object's true pixels (validation only)
-    std::vector<double> recall, precision;
-    for (const json& t : trials)
-      for (const char* moment : {"pre", "post"})
-        if (t.contains(moment) && t[moment].contains("true_mask_recall")) {
-          recall.push_back(t[moment]["true_mask_recall"].get<double>());
-          precision.push_back(t[moment]["true_mask_precision"].get<double>());
-        }
-    const Quartiles r = QuartilesOf(recall), p = QuartilesOf(precision);
-    j["true_mask"] = {{"recall_median", r.median}, {"recall_q1", r.q1}, {"precision_median", p.median},
-                      {"looks", recall.size()}};
-  }
+  // perception's masks at pre and post against the object's true pixels (validation only)
+  const Quartiles mask_recall = QuartilesOf(recall), mask_precision = QuartilesOf(precision);
+  j["true_mask"] = {{"recall_median", mask_recall.median}, {"recall_q1", mask_recall.q1},
+                    {"precision_median", mask_precision.median}, {"looks", recall.size()}};
   // what the object truly did, to read the view changes against (validation only)
   j["true_rotation"] = {{"median_deg", s.true_rotation_median_deg}, {"turn_rate", s.true_turn_rate},
                         {"tilt_rate", s.true_tilt_rate},
