@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <iomanip>
 #include <map>
 #include <set>
@@ -181,38 +182,74 @@ double RightEdgeY(const std::vector<Vec3>& points, const ObjectCandidate& o) {
   return ys[i];
 }
 
-// The robot's look at a still scene: still-scene perception with the segments kept apart and the
-// robot's hands set aside, then the segments that come within config.merge_gap_px of each other
-// merged into objects. Merging after the hands are set aside keeps a toy that rolled against a
-// resting hand apart from it.
-StillScene ObserveScene(const RgbdFrame& frame, const Proprioception& proprioception,
-                        const std::vector<Vec3>& home_hands, const StillSceneConfig& config) {
+}  // namespace
+
+StillScene ObservePushScene(const RgbdFrame& frame, const Proprioception& proprioception,
+                            const StillSceneConfig& config) {
   StillSceneConfig apart = config;
   apart.merge_gap_px = 0;
   apart.min_area_px = 0;
-  StillScene scene = ObserveStillScene(frame, &proprioception, home_hands, apart);
+  apart.hand_exclusion_m = 0;
+  const double inf = std::numeric_limits<double>::infinity();
+  apart.x_min = apart.y_min = -inf;
+  apart.x_max = apart.y_max = inf;
+  StillScene scene = ObserveStillScene(frame, &proprioception, {}, apart);
   std::vector<ObjectCandidate>& parts = scene.objects;
   const int n = static_cast<int>(parts.size());
+  const Vec3 hands[2] = {proprioception.hand(Arm::kLeft).pose.translation(),
+                         proprioception.hand(Arm::kRight).pose.translation()};
+  // inside the box where the robot looks, outside it, or the robot's own: the hands by their
+  // centroid, then the forearms that touch them from behind x_min
+  enum Kind : uint8_t { kInside, kOutside, kRobot };
+  std::vector<Kind> kind(n);
+  for (int i = 0; i < n; ++i) {
+    const Vec3& c = parts[i].centroid_robot;
+    const bool hand = (c - hands[0]).norm() < config.hand_exclusion_m || (c - hands[1]).norm() < config.hand_exclusion_m;
+    const bool inside = c.x() >= config.x_min && c.x() <= config.x_max && c.y() >= config.y_min && c.y() <= config.y_max;
+    kind[i] = hand ? kRobot : inside ? kInside : kOutside;
+  }
+  const int gap = std::max(config.merge_gap_px, 1);
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * gap + 1, 2 * gap + 1));
+  const cv::Rect image(0, 0, frame.bgr.cols, frame.bgr.rows);
+  std::vector<cv::Rect> grown_box(n);
+  std::vector<cv::Mat> grown(n);  // each part's mask dilated by the gap, within grown_box
+  for (int i = 0; i < n; ++i) {
+    grown_box[i] = ((parts[i].box + cv::Size(2 * gap, 2 * gap)) - cv::Point(gap, gap)) & image;
+    cv::dilate(parts[i].mask(grown_box[i]), grown[i], kernel);
+  }
+  auto touch = [&](int i, int j) {
+    const cv::Rect both = grown_box[i] & parts[j].box;
+    if (both.area() == 0) return false;
+    return cv::countNonZero(grown[i](both - grown_box[i].tl()) & parts[j].mask(both)) > 0;
+  };
+  // the forearms: outside the box, touching a hand
+  const std::vector<Kind> by_centroid = kind;
+  for (int i = 0; i < n; ++i)
+    if (by_centroid[i] == kOutside)
+      for (int j = 0; j < n; ++j)
+        if (by_centroid[j] == kRobot && touch(j, i)) {
+          kind[i] = kRobot;
+          break;
+        }
   std::vector<int> parent(n);
   for (int i = 0; i < n; ++i) parent[i] = i;
   auto find = [&](int i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
-  const int gap = config.merge_gap_px;
-  if (gap > 0) {
-    const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * gap + 1, 2 * gap + 1));
-    for (int i = 0; i < n; ++i) {
-      cv::Mat grown;
-      cv::dilate(parts[i].mask, grown, kernel);
+  if (config.merge_gap_px > 0)
+    for (int i = 0; i < n; ++i)
       for (int j = i + 1; j < n; ++j)
-        if (cv::countNonZero(grown & parts[j].mask) > 0) parent[find(j)] = find(i);
-    }
-  }
+        if (kind[i] != kRobot && kind[j] != kRobot && touch(i, j)) parent[find(j)] = find(i);
+  std::vector<bool> cut(n, false);  // by root: the object has a part outside the box
+  for (int i = 0; i < n; ++i)
+    if (kind[i] == kOutside) cut[find(i)] = true;
   std::vector<ObjectCandidate> merged;
   std::vector<int> slot(n, -1);
   for (int i = 0; i < n; ++i) {
+    if (kind[i] == kRobot) continue;
     const int r = find(i);
+    if (cut[r]) continue;
     if (slot[r] < 0) {
       slot[r] = static_cast<int>(merged.size());
       merged.push_back(parts[i]);
@@ -252,6 +289,8 @@ StillScene ObserveScene(const RgbdFrame& frame, const Proprioception& propriocep
   scene.objects = std::move(out);
   return scene;
 }
+
+namespace {
 
 // What the robot perceived of the object at one still moment.
 struct Look {
@@ -343,13 +382,6 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
     spdlog::info("resuming {} at trial {} of {}", dir.string(), state.next_trial, config.trials);
   }
 
-  std::vector<Vec3> home_hands;
-  {
-    body::MujocoBody body(*world, config.body);
-    const Proprioception p = body.Sense();
-    home_hands = {p.hand(Arm::kLeft).pose.translation(), p.hand(Arm::kRight).pose.translation()};
-  }
-
   auto elapsed = [&] {
     return std::pair(state.wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(),
                      state.cpu_s + CpuSeconds() - cpu_start);
@@ -374,7 +406,7 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
       Look l;
       l.frame = world->Render(sim::kOverheadCamera);
       const Proprioception p = body.Sense();
-      l.scene = ObserveScene(l.frame, p, home_hands, config.still);
+      l.scene = ObservePushScene(l.frame, p, config.still);
       if (truth) l.truth = truth(*world, l.frame, id);
       return l;
     };

@@ -15,6 +15,8 @@
 #include "macsi/common/error.h"
 #include "macsi/common/file_io.h"
 #include "macsi/experiments/evaluation/push_validation.h"
+#include "macsi/sim/catalogue.h"
+#include "macsi/sim/ground_truth.h"
 
 namespace macsi::experiments {
 namespace {
@@ -256,6 +258,48 @@ TEST_F(PushExperimentTest, AnObjectRollingHalfAMetreStaysOnTheTableAndInView) {
       EXPECT_GE(px.y(), 0) << x << " " << y;
       EXPECT_LT(px.y(), cam.intrinsics.height) << x << " " << y;
     }
+}
+
+// The push study's look at a toy that rolled towards the robot. Past x_min, against the robot's
+// body, the train is cut into pieces by the depth jumps there; a piece whose own centroid lies
+// inside the box where the robot looks is no object seen whole. Against the resting left hand,
+// the train is one object without the hand or the forearm behind it, which lies past x_min.
+TEST(PushLookTest, AToyPastTheRobotsEdgeIsNoObjectAndOneAgainstItsHandIsWhole) {
+  const sim::ObjectCatalogue catalogue = sim::ObjectCatalogue::LoadToys(sim::DefaultAssetDir());
+  const PushExperimentConfig c;
+  struct Case {
+    Vec2 at;
+    double yaw;
+    bool whole;
+  };
+  for (const Case& k : {Case{Vec2(0.14, 0.175), -1.0, false}, Case{Vec2(0.26, 0.25), -1.2, true}}) {
+    sim::SceneSpec scene;
+    scene.seed = 5;
+    scene.objects.push_back({"yellow_train", k.at, k.yaw, "on_wheels"});
+    sim::WorldConfig wc;
+    wc.table.x_min = 0.0;  // the table reaching under the robot, so that the toy can be put past x_min
+    auto world = sim::World::Create(scene, catalogue, wc);
+    body::MujocoBody body(*world, c.body);
+    const Proprioception p = body.Sense();
+    const RgbdFrame frame = world->Render(sim::kOverheadCamera);
+    const cv::Mat truth = sim::ground_truth::Segmentation(*world, sim::kOverheadCamera) ==
+                          sim::ground_truth::ObjectIndex(*world, "yellow_train");
+    const StillScene seen = ObservePushScene(frame, p, c.still);
+    StillSceneConfig apart = c.still;
+    apart.merge_gap_px = 0;
+    const StillScene parts = ObserveStillScene(frame, &p, {}, apart);
+    int inside_pieces = 0;
+    for (const ObjectCandidate& o : parts.objects) inside_pieces += cv::countNonZero(o.mask & truth) > o.area_px / 2;
+    if (k.whole) {
+      ASSERT_EQ(seen.objects.size(), 1u);
+      // (the train's pieces beside the hand, within hand_exclusion_m of it, are the hand's)
+      EXPECT_GT(cv::countNonZero(seen.objects[0].mask & truth), 0.85 * cv::countNonZero(truth));
+      EXPECT_GT(cv::countNonZero(seen.objects[0].mask & truth), 0.9 * seen.objects[0].area_px);
+    } else {
+      EXPECT_GE(inside_pieces, 1) << "the test needs a piece of the train inside the box";
+      EXPECT_TRUE(seen.objects.empty()) << seen.objects.size() << " objects, the first of " << seen.objects[0].area_px << " px";
+    }
+  }
 }
 
 }  // namespace
