@@ -182,10 +182,20 @@ double RightEdgeY(const std::vector<Vec3>& points, const ObjectCandidate& o) {
   return ys[i];
 }
 
-}  // namespace
+// The still look's segments of a frame, each apart, wherever they lie (no box, no hands set
+// aside, none too small), with what tells which touch which.
+struct Parts {
+  StillScene scene;
+  std::vector<cv::Rect> grown_box;
+  std::vector<cv::Mat> grown;  // each part's mask dilated by the gap, within grown_box
+  bool Touch(int i, int j) const {
+    const cv::Rect both = grown_box[i] & scene.objects[j].box;
+    if (both.area() == 0) return false;
+    return cv::countNonZero(grown[i](both - grown_box[i].tl()) & scene.objects[j].mask(both)) > 0;
+  }
+};
 
-StillScene ObservePushScene(const RgbdFrame& frame, const Proprioception& proprioception,
-                            const StillSceneConfig& config) {
+Parts SegmentParts(const RgbdFrame& frame, const StillSceneConfig& config) {
   StillSceneConfig apart = config;
   apart.merge_gap_px = 0;
   apart.min_area_px = 0;
@@ -193,44 +203,69 @@ StillScene ObservePushScene(const RgbdFrame& frame, const Proprioception& propri
   const double inf = std::numeric_limits<double>::infinity();
   apart.x_min = apart.y_min = -inf;
   apart.x_max = apart.y_max = inf;
-  StillScene scene = ObserveStillScene(frame, &proprioception, {}, apart);
-  std::vector<ObjectCandidate>& parts = scene.objects;
-  const int n = static_cast<int>(parts.size());
-  const Vec3 hands[2] = {proprioception.hand(Arm::kLeft).pose.translation(),
-                         proprioception.hand(Arm::kRight).pose.translation()};
-  // inside the box where the robot looks, outside it, or the robot's own: the hands by their
-  // centroid, then the forearms that touch them from behind x_min
-  enum Kind : uint8_t { kInside, kOutside, kRobot };
-  std::vector<Kind> kind(n);
-  for (int i = 0; i < n; ++i) {
-    const Vec3& c = parts[i].centroid_robot;
-    const bool hand = (c - hands[0]).norm() < config.hand_exclusion_m || (c - hands[1]).norm() < config.hand_exclusion_m;
-    const bool inside = c.x() >= config.x_min && c.x() <= config.x_max && c.y() >= config.y_min && c.y() <= config.y_max;
-    kind[i] = hand ? kRobot : inside ? kInside : kOutside;
-  }
+  Parts p;
+  p.scene = ObserveStillScene(frame, nullptr, {}, apart);
   const int gap = std::max(config.merge_gap_px, 1);
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * gap + 1, 2 * gap + 1));
   const cv::Rect image(0, 0, frame.bgr.cols, frame.bgr.rows);
-  std::vector<cv::Rect> grown_box(n);
-  std::vector<cv::Mat> grown(n);  // each part's mask dilated by the gap, within grown_box
-  for (int i = 0; i < n; ++i) {
-    grown_box[i] = ((parts[i].box + cv::Size(2 * gap, 2 * gap)) - cv::Point(gap, gap)) & image;
-    cv::dilate(parts[i].mask(grown_box[i]), grown[i], kernel);
+  for (const ObjectCandidate& o : p.scene.objects) {
+    p.grown_box.push_back(((o.box + cv::Size(2 * gap, 2 * gap)) - cv::Point(gap, gap)) & image);
+    p.grown.emplace_back();
+    cv::dilate(o.mask(p.grown_box.back()), p.grown.back(), kernel);
   }
-  auto touch = [&](int i, int j) {
-    const cv::Rect both = grown_box[i] & parts[j].box;
-    if (both.area() == 0) return false;
-    return cv::countNonZero(grown[i](both - grown_box[i].tl()) & parts[j].mask(both)) > 0;
-  };
-  // the forearms: outside the box, touching a hand
-  const std::vector<Kind> by_centroid = kind;
+  return p;
+}
+
+// Inside the box where the robot looks, outside it, or the robot's own.
+enum class PartKind : uint8_t { kInside, kOutside, kRobot };
+
+// The robot's own parts: the hands (centroid within hand_exclusion_m of a hand), the forearms
+// (outside the box, touching a hand) and the parts mostly within `self`.
+std::vector<PartKind> ClassifyParts(const Parts& parts, const Proprioception& proprioception,
+                                    const StillSceneConfig& config, const cv::Mat& self) {
+  const std::vector<ObjectCandidate>& o = parts.scene.objects;
+  const int n = static_cast<int>(o.size());
+  const Vec3 hands[2] = {proprioception.hand(Arm::kLeft).pose.translation(),
+                         proprioception.hand(Arm::kRight).pose.translation()};
+  std::vector<PartKind> kind(n);
+  std::vector<bool> hand(n);
+  for (int i = 0; i < n; ++i) {
+    const Vec3& c = o[i].centroid_robot;
+    hand[i] = (c - hands[0]).norm() < config.hand_exclusion_m || (c - hands[1]).norm() < config.hand_exclusion_m;
+    const bool in_self = !self.empty() && 2 * cv::countNonZero(o[i].mask(o[i].box) & self(o[i].box)) > o[i].area_px;
+    const bool inside = c.x() >= config.x_min && c.x() <= config.x_max && c.y() >= config.y_min && c.y() <= config.y_max;
+    kind[i] = hand[i] || in_self ? PartKind::kRobot : inside ? PartKind::kInside : PartKind::kOutside;
+  }
   for (int i = 0; i < n; ++i)
-    if (by_centroid[i] == kOutside)
+    if (kind[i] == PartKind::kOutside)
       for (int j = 0; j < n; ++j)
-        if (by_centroid[j] == kRobot && touch(j, i)) {
-          kind[i] = kRobot;
+        if (hand[j] && parts.Touch(j, i)) {
+          kind[i] = PartKind::kRobot;
           break;
         }
+  return kind;
+}
+
+}  // namespace
+
+cv::Mat ObserveSelf(const RgbdFrame& frame, const Proprioception& proprioception, const StillSceneConfig& config) {
+  const Parts parts = SegmentParts(frame, config);
+  const std::vector<PartKind> kind = ClassifyParts(parts, proprioception, config, cv::Mat());
+  cv::Mat self(frame.bgr.size(), CV_8UC1, cv::Scalar(0));
+  for (size_t i = 0; i < kind.size(); ++i)
+    if (kind[i] != PartKind::kRobot) self |= parts.scene.objects[i].mask;
+  const int r = std::max(config.merge_gap_px, 1);
+  cv::dilate(self, self, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
+  return self;
+}
+
+StillScene ObservePushScene(const RgbdFrame& frame, const Proprioception& proprioception,
+                            const StillSceneConfig& config, const cv::Mat& self) {
+  Parts segmented = SegmentParts(frame, config);
+  const std::vector<PartKind> kind = ClassifyParts(segmented, proprioception, config, self);
+  StillScene& scene = segmented.scene;
+  std::vector<ObjectCandidate>& parts = scene.objects;
+  const int n = static_cast<int>(parts.size());
   std::vector<int> parent(n);
   for (int i = 0; i < n; ++i) parent[i] = i;
   auto find = [&](int i) {
@@ -240,14 +275,15 @@ StillScene ObservePushScene(const RgbdFrame& frame, const Proprioception& propri
   if (config.merge_gap_px > 0)
     for (int i = 0; i < n; ++i)
       for (int j = i + 1; j < n; ++j)
-        if (kind[i] != kRobot && kind[j] != kRobot && touch(i, j)) parent[find(j)] = find(i);
+        if (kind[i] != PartKind::kRobot && kind[j] != PartKind::kRobot && segmented.Touch(i, j))
+          parent[find(j)] = find(i);
   std::vector<bool> cut(n, false);  // by root: the object has a part outside the box
   for (int i = 0; i < n; ++i)
-    if (kind[i] == kOutside) cut[find(i)] = true;
+    if (kind[i] == PartKind::kOutside) cut[find(i)] = true;
   std::vector<ObjectCandidate> merged;
   std::vector<int> slot(n, -1);
   for (int i = 0; i < n; ++i) {
-    if (kind[i] == kRobot) continue;
+    if (kind[i] == PartKind::kRobot) continue;
     const int r = find(i);
     if (cut[r]) continue;
     if (slot[r] < 0) {
@@ -287,7 +323,7 @@ StillScene ObservePushScene(const RgbdFrame& frame, const Proprioception& propri
   }
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.area_px > b.area_px; });
   scene.objects = std::move(out);
-  return scene;
+  return std::move(scene);
 }
 
 namespace {
@@ -356,6 +392,16 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
   scene.seed = config.seed;
   scene.objects.push_back({id, std::nullopt, 0.0, ""});
   auto world = sim::World::Create(scene, catalogue);
+  // the robot's image of itself at rest: a look at the table before any object is put on it (a
+  // world of its own, so that the study's frames and physics stay as they are, resumed or not)
+  cv::Mat self;
+  {
+    sim::SceneSpec empty;
+    empty.seed = config.seed;
+    auto bare = sim::World::Create(empty, catalogue);
+    body::MujocoBody body(*bare, config.body);
+    self = ObserveSelf(bare->Render(sim::kOverheadCamera), body.Sense(), config.still);
+  }
   appearance::AppearanceModel model(config.appearance);
   ObjectState state;
   Rng caregiver_rng = Rng::Stream(config.seed, "push/caregiver/" + id);
@@ -406,7 +452,7 @@ json RunPushObject(const PushExperimentConfig& config, const std::string& id, co
       Look l;
       l.frame = world->Render(sim::kOverheadCamera);
       const Proprioception p = body.Sense();
-      l.scene = ObservePushScene(l.frame, p, config.still);
+      l.scene = ObservePushScene(l.frame, p, config.still, self);
       if (truth) l.truth = truth(*world, l.frame, id);
       return l;
     };

@@ -263,19 +263,24 @@ TEST_F(PushExperimentTest, AnObjectRollingHalfAMetreStaysOnTheTableAndInView) {
 // The push study's look at a toy that rolled towards the robot. Past x_min, against the robot's
 // body, the train is cut into pieces by the depth jumps there; a piece whose own centroid lies
 // inside the box where the robot looks is no object seen whole. Against the resting left hand,
-// the train is one object without the hand or the forearm behind it, which lies past x_min.
-TEST(PushLookTest, AToyPastTheRobotsEdgeIsNoObjectAndOneAgainstItsHandIsWhole) {
+// the train is one object without the hand or the forearm behind it, which lies past x_min; in
+// front of the torso, the car is one object without the torso, which the robot knows from its
+// image of itself at rest.
+TEST(PushLookTest, AToyPastTheRobotsEdgeIsNoObjectAndOneAgainstItsHandOrTorsoIsWhole) {
   const sim::ObjectCatalogue catalogue = sim::ObjectCatalogue::LoadToys(sim::DefaultAssetDir());
   const PushExperimentConfig c;
   struct Case {
+    std::string id;
     Vec2 at;
     double yaw;
     bool whole;
   };
-  for (const Case& k : {Case{Vec2(0.14, 0.175), -1.0, false}, Case{Vec2(0.26, 0.25), -1.2, true}}) {
+  for (const Case& k : {Case{"yellow_train", Vec2(0.14, 0.175), -1.0, false},
+                        Case{"yellow_train", Vec2(0.26, 0.25), -1.2, true},
+                        Case{"yellow_car", Vec2(0.215, 0.0), 1.4, true}}) {
     sim::SceneSpec scene;
     scene.seed = 5;
-    scene.objects.push_back({"yellow_train", k.at, k.yaw, "on_wheels"});
+    scene.objects.push_back({k.id, k.at, k.yaw, ""});
     sim::WorldConfig wc;
     wc.table.x_min = 0.0;  // the table reaching under the robot, so that the toy can be put past x_min
     auto world = sim::World::Create(scene, catalogue, wc);
@@ -283,8 +288,15 @@ TEST(PushLookTest, AToyPastTheRobotsEdgeIsNoObjectAndOneAgainstItsHandIsWhole) {
     const Proprioception p = body.Sense();
     const RgbdFrame frame = world->Render(sim::kOverheadCamera);
     const cv::Mat truth = sim::ground_truth::Segmentation(*world, sim::kOverheadCamera) ==
-                          sim::ground_truth::ObjectIndex(*world, "yellow_train");
-    const StillScene seen = ObservePushScene(frame, p, c.still);
+                          sim::ground_truth::ObjectIndex(*world, k.id);
+    sim::SceneSpec empty;
+    empty.seed = 5;
+    auto bare = sim::World::Create(empty, catalogue, wc);
+    const cv::Mat self = ObserveSelf(bare->Render(sim::kOverheadCamera), body::MujocoBody(*bare, c.body).Sense(), c.still);
+    const StillScene seen = ObservePushScene(frame, p, c.still, self);
+    if (k.id == "yellow_car") {  // against the torso: without the robot's image of itself it is a part outside
+      EXPECT_TRUE(ObservePushScene(frame, p, c.still).objects.empty());
+    }
     StillSceneConfig apart = c.still;
     apart.merge_gap_px = 0;
     const StillScene parts = ObserveStillScene(frame, &p, {}, apart);
@@ -292,7 +304,6 @@ TEST(PushLookTest, AToyPastTheRobotsEdgeIsNoObjectAndOneAgainstItsHandIsWhole) {
     for (const ObjectCandidate& o : parts.objects) inside_pieces += cv::countNonZero(o.mask & truth) > o.area_px / 2;
     if (k.whole) {
       ASSERT_EQ(seen.objects.size(), 1u);
-      // (the train's pieces beside the hand, within hand_exclusion_m of it, are the hand's)
       EXPECT_GT(cv::countNonZero(seen.objects[0].mask & truth), 0.85 * cv::countNonZero(truth));
       EXPECT_GT(cv::countNonZero(seen.objects[0].mask & truth), 0.9 * seen.objects[0].area_px);
     } else {
