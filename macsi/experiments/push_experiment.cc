@@ -220,7 +220,8 @@ Parts SegmentParts(const RgbdFrame& frame, const StillSceneConfig& config) {
 enum class PartKind : uint8_t { kInside, kOutside, kRobot };
 
 // The robot's own parts: the hands (centroid within hand_exclusion_m of a hand), the forearms
-// (outside the box, touching a hand) and the parts mostly within `self`.
+// (outside the box, touching a hand), the parts mostly within `self` and those whose centroid
+// lies above body_min_z_m (the head and the torso, which turn with the robot's gaze).
 std::vector<PartKind> ClassifyParts(const Parts& parts, const Proprioception& proprioception,
                                     const StillSceneConfig& config, const cv::Mat& self) {
   const std::vector<ObjectCandidate>& o = parts.scene.objects;
@@ -234,7 +235,8 @@ std::vector<PartKind> ClassifyParts(const Parts& parts, const Proprioception& pr
     hand[i] = (c - hands[0]).norm() < config.hand_exclusion_m || (c - hands[1]).norm() < config.hand_exclusion_m;
     const bool in_self = !self.empty() && 2 * cv::countNonZero(o[i].mask(o[i].box) & self(o[i].box)) > o[i].area_px;
     const bool inside = c.x() >= config.x_min && c.x() <= config.x_max && c.y() >= config.y_min && c.y() <= config.y_max;
-    kind[i] = hand[i] || in_self ? PartKind::kRobot : inside ? PartKind::kInside : PartKind::kOutside;
+    const bool body = c.z() > config.body_min_z_m;
+    kind[i] = hand[i] || in_self || body ? PartKind::kRobot : inside ? PartKind::kInside : PartKind::kOutside;
   }
   for (int i = 0; i < n; ++i)
     if (kind[i] == PartKind::kOutside)

@@ -115,8 +115,9 @@ cv::Mat ObserveSelf(const RgbdFrame& frame, const Proprioception& proprioception
 
 /// The push study's look at a still scene (pre and post): the still look's segments kept apart,
 /// the robot's own parts set aside (segments whose centroid lies within hand_exclusion_m of a
-/// hand, segments mostly within `self`, the image ObserveSelf gives, and the forearms: segments
-/// behind x_min that touch a hand), the rest merged into objects across merge_gap_px. Merging
+/// hand, segments mostly within `self`, the image ObserveSelf gives, segments whose centroid
+/// lies above body_min_z_m, and the forearms: segments behind x_min that touch a hand), the rest
+/// merged into objects across merge_gap_px. Merging
 /// after the robot's parts are set aside keeps a toy that rolled against a resting hand apart
 /// from it. An object with a part outside the box where the robot looks (x_min ... y_max) is
 /// dropped whole: a toy that rolled past x_min towards the robot's body is seen only in part,

@@ -41,6 +41,10 @@ struct StillSceneConfig {
   /// Segments whose centroid lies this close to one of the robot's hands (proprioception) are
   /// the robot's own body, metres.
   double hand_exclusion_m = 0.11;
+  /// The push study's look (ObservePushScene) takes segments whose centroid lies higher than
+  /// this (robot frame z, m) for the robot's head and torso, which turn with its gaze: a toy on
+  /// the table has its centroid under 0.15 m, the robot's hands at rest are at 0.24 m.
+  double body_min_z_m = 0.30;
   /// Segments smaller than this are noise, pixels.
   int min_area_px = 150;
   /// Segments whose masks come this close (pixels) are parts of one object (the segmenter cuts

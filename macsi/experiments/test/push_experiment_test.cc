@@ -264,8 +264,7 @@ TEST_F(PushExperimentTest, AnObjectRollingHalfAMetreStaysOnTheTableAndInView) {
 // body, the train is cut into pieces by the depth jumps there; a piece whose own centroid lies
 // inside the box where the robot looks is no object seen whole. Against the resting left hand,
 // the train is one object without the hand or the forearm behind it, which lies past x_min; in
-// front of the torso, the car is one object without the torso, which the robot knows from its
-// image of itself at rest.
+// front of the torso, the car is one object without the torso.
 TEST(PushLookTest, AToyPastTheRobotsEdgeIsNoObjectAndOneAgainstItsHandOrTorsoIsWhole) {
   const sim::ObjectCatalogue catalogue = sim::ObjectCatalogue::LoadToys(sim::DefaultAssetDir());
   const PushExperimentConfig c;
@@ -294,9 +293,6 @@ TEST(PushLookTest, AToyPastTheRobotsEdgeIsNoObjectAndOneAgainstItsHandOrTorsoIsW
     auto bare = sim::World::Create(empty, catalogue, wc);
     const cv::Mat self = ObserveSelf(bare->Render(sim::kOverheadCamera), body::MujocoBody(*bare, c.body).Sense(), c.still);
     const StillScene seen = ObservePushScene(frame, p, c.still, self);
-    if (k.id == "yellow_car") {  // against the torso: without the robot's image of itself it is a part outside
-      EXPECT_TRUE(ObservePushScene(frame, p, c.still).objects.empty());
-    }
     StillSceneConfig apart = c.still;
     apart.merge_gap_px = 0;
     const StillScene parts = ObserveStillScene(frame, &p, {}, apart);
