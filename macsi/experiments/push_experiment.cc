@@ -221,7 +221,7 @@ enum class PartKind : uint8_t { kInside, kOutside, kRobot };
 
 // The robot's own parts: the hands (centroid within hand_exclusion_m of a hand), the forearms
 // (outside the box, touching a hand), the parts mostly within `self` and those whose centroid
-// lies above body_min_z_m (the head and the torso, which turn with the robot's gaze).
+// lies above body_min_z_m (the head, which turns with the robot's gaze, and the upper torso).
 std::vector<PartKind> ClassifyParts(const Parts& parts, const Proprioception& proprioception,
                                     const StillSceneConfig& config, const cv::Mat& self) {
   const std::vector<ObjectCandidate>& o = parts.scene.objects;

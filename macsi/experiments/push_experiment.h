@@ -108,20 +108,20 @@ PushExperimentConfig ReadPushExperimentConfig(const std::filesystem::path& path)
 nlohmann::json ToJson(const PushExperimentConfig& config);
 
 /// The robot's image of itself at rest (CV_8U, 255 on its body), from a frame of the empty table
-/// with the robot at home: every segment the still look finds there but its arms (the hands and
-/// the forearms, as ObservePushScene tells them), so its torso, grown by merge_gap_px. The arms
-/// are told by proprioception at every look, since they move.
+/// with the robot at home: every segment the still look finds there that ObservePushScene does
+/// not already tell for the robot's by proprioception or height (the hands, the forearms that
+/// touch them, the head and the upper torso), so the rest of its body at rest (the lower torso,
+/// a forearm whose hand is seen apart from it), grown by merge_gap_px.
 cv::Mat ObserveSelf(const RgbdFrame& frame, const Proprioception& proprioception, const StillSceneConfig& config);
 
 /// The push study's look at a still scene (pre and post): the still look's segments kept apart,
 /// the robot's own parts set aside (segments whose centroid lies within hand_exclusion_m of a
-/// hand, segments mostly within `self`, the image ObserveSelf gives, segments whose centroid
-/// lies above body_min_z_m, and the forearms: segments behind x_min that touch a hand), the rest
-/// merged into objects across merge_gap_px. Merging
-/// after the robot's parts are set aside keeps a toy that rolled against a resting hand apart
-/// from it. An object with a part outside the box where the robot looks (x_min ... y_max) is
-/// dropped whole: a toy that rolled past x_min towards the robot's body is seen only in part,
-/// and a piece of it is no object. `self` may be empty (no image of itself).
+/// hand or above body_min_z_m, segments mostly within `self`, the image ObserveSelf gives, and
+/// the forearms: segments behind x_min that touch a hand), the rest merged into objects across
+/// merge_gap_px. Merging after the robot's parts are set aside keeps a toy that rolled against a
+/// resting hand apart from it. An object with a part outside the box where the robot looks
+/// (x_min ... y_max) is dropped whole: a toy that rolled past x_min towards the robot's body is
+/// seen only in part, and a piece of it is no object. `self` may be empty (no image of itself).
 StillScene ObservePushScene(const RgbdFrame& frame, const Proprioception& proprioception,
                             const StillSceneConfig& config, const cv::Mat& self = {});
 

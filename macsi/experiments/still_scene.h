@@ -42,8 +42,8 @@ struct StillSceneConfig {
   /// the robot's own body, metres.
   double hand_exclusion_m = 0.11;
   /// The push study's look (ObservePushScene) takes segments whose centroid lies higher than
-  /// this (robot frame z, m) for the robot's head and torso, which turn with its gaze: a toy on
-  /// the table has its centroid under 0.15 m, the robot's hands at rest are at 0.24 m.
+  /// this (robot frame z, m) for the robot's head, which turns with its gaze, and upper torso:
+  /// a toy on the table has its centroid under 0.15 m, the robot's hands at rest are at 0.24 m.
   double body_min_z_m = 0.30;
   /// Segments smaller than this are noise, pixels.
   int min_area_px = 150;
