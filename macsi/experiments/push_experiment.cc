@@ -4,8 +4,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
