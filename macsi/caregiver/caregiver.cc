@@ -360,6 +360,26 @@ struct Caregiver::Impl {
     Run(observer);
     hand.MoveUntilTouch(id, deepest, config.descent_s);
     Run(observer);
+    if (!hand.touched()) {
+      // nothing of the toy under the middle of its box (a standing dog's back lies lower than
+      // its ears, an L of cubes has a notch): up again, and down onto its bulkiest part
+      const std::vector<sim::Aabb> parts = hand.ObjectGeomBounds(id);
+      const auto volume = [](const sim::Aabb& a) { return a.size().prod(); };
+      const auto bulkiest = std::max_element(parts.begin(), parts.end(), [&](const sim::Aabb& a, const sim::Aabb& c) {
+        return volume(a) < volume(c);
+      });
+      if (bulkiest != parts.end()) {
+        const Vec3 part_top(bulkiest->centre().x(), bulkiest->centre().y(), bulkiest->hi.z());
+        Pose over = HandPoseFor(part_top, yaw);
+        over.translation().z() = above_z;
+        Pose onto = HandPoseFor(Vec3(part_top.x(), part_top.y(), bulkiest->centre().z()), yaw);
+        MoveTo(above);
+        MoveTo(over);
+        Run(observer);
+        hand.MoveUntilTouch(id, onto, config.descent_s);
+        Run(observer);
+      }
+    }
     if (!hand.touched()) return "the hand did not touch " + id;
     if (!hand.Grasp(id)) return "the grasp of " + id + " did not hold";
     hand.Pause(config.grasp_pause_s);

@@ -410,6 +410,18 @@ Aabb CaregiverHand::ObjectBounds(const std::string& id) const {
   return ObjectBoundsAt(id, BodyPose(d, o.body));
 }
 
+std::vector<Aabb> CaregiverHand::ObjectGeomBounds(const std::string& id) const {
+  const mjModel* m = MujocoAccess::model(world_);
+  const mjData* d = MujocoAccess::data(world_);
+  const CompiledObject& o = MujocoAccess::objects(world_)[ObjectIndex(id)];
+  std::vector<Aabb> out;
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int b = m->geom_bodyid[g];
+    if (b >= o.first_body && b <= o.last_body && Collides(m, g)) out.push_back(GeomAabb(m, g, GeomPose(d, g)));
+  }
+  return out;
+}
+
 std::vector<Aabb> CaregiverHand::ObstacleBounds(const std::vector<std::string>& except) const {
   const mjModel* m = MujocoAccess::model(world_);
   const mjData* d = MujocoAccess::data(world_);

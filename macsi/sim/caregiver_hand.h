@@ -141,6 +141,8 @@ class CaregiverHand {
   Aabb ObjectBoundsAt(const std::string& id, const Pose& T_robot_object) const;
   /// Bounding box of object id's collision geoms now.
   Aabb ObjectBounds(const std::string& id) const;
+  /// Bounding boxes of object id's collision geoms now, one per geom.
+  std::vector<Aabb> ObjectGeomBounds(const std::string& id) const;
   /// Bounding boxes of the robot's geoms now (one per geom).
   std::vector<Aabb> RobotBounds() const;
   /// Bounding boxes, one per geom, of everything the hand and a held object should not bump

@@ -109,6 +109,35 @@ TEST(CaregiverTest, PresentRemovesTheCurrentObjectFirstAndHonoursARequest) {
   EXPECT_TRUE(NoHandPixels(*w));
 }
 
+// A standing dog's ears rise above its back: turned across the caregiver's reach, nothing of it
+// lies under the middle of its bounding box within reach of a hand that stops just under the
+// box's top. She takes it by its body instead, from the table and from the shelf.
+TEST(CaregiverTest, PicksUpTheStandingDogByItsBody) {
+  auto w = ShelfWorld({"gray_dog", "cubes"});
+  Caregiver cg(*w);
+  TimeObserver none;
+  Rng rng(5);
+  PresentRequest upright;
+  upright.side = "upright";
+  upright.yaw_rad = -1.58;
+  upright.place = Vec2(0.40, -0.02);
+  const BehaviourOutcome first = cg.Present("gray_dog", none, rng, upright);
+  ASSERT_TRUE(first.success) << first.Describe();
+  ASSERT_EQ(TrueSide(*w, "gray_dog"), "upright");
+  PresentRequest moved = upright;
+  moved.place = Vec2(0.36, -0.06);
+  const BehaviourOutcome again = cg.Present("gray_dog", none, rng, moved);
+  EXPECT_TRUE(again.success) << again.Describe();
+  EXPECT_LT((again.place - Vec2(0.36, -0.06)).norm(), 0.02) << again.Describe();
+  // away to the shelf standing, and back
+  ASSERT_TRUE(cg.Present("cubes", none, rng).success);
+  EXPECT_GT(TruePose(*w, "gray_dog").translation().x(), 1.2) << "the dog is not on the shelf";
+  const BehaviourOutcome back = cg.Present("gray_dog", none, rng);
+  EXPECT_TRUE(back.success) << back.Describe();
+  EXPECT_EQ(back.removed, std::vector<std::string>{"cubes"});
+  ExpectAtRestOnTable(*w, "gray_dog");
+}
+
 // Every behaviour, both teachers: objects move only while the hand touches them or while they
 // settle after it let go; the others do not move at all; the hand moves smoothly, enters the
 // view from the caregiver's side and leaves it.
