@@ -7,9 +7,11 @@
 #include <iomanip>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -186,13 +188,8 @@ double RightEdgeY(const std::vector<Vec3>& points, const ObjectCandidate& o) {
 // aside, none too small), with what tells which touch which.
 struct Parts {
   StillScene scene;
-  std::vector<cv::Rect> grown_box;
-  std::vector<cv::Mat> grown;  // each part's mask dilated by the gap, within grown_box
-  bool Touch(int i, int j) const {
-    const cv::Rect both = grown_box[i] & scene.objects[j].box;
-    if (both.area() == 0) return false;
-    return cv::countNonZero(grown[i](both - grown_box[i].tl()) & scene.objects[j].mask(both)) > 0;
-  }
+  std::optional<MaskProximity> near;
+  bool Touch(int i, int j) const { return near->Touch(i, j); }
 };
 
 Parts SegmentParts(const RgbdFrame& frame, const StillSceneConfig& config) {
@@ -205,14 +202,13 @@ Parts SegmentParts(const RgbdFrame& frame, const StillSceneConfig& config) {
   apart.x_max = apart.y_max = inf;
   Parts p;
   p.scene = ObserveStillScene(frame, nullptr, {}, apart);
-  const int gap = std::max(config.merge_gap_px, 1);
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * gap + 1, 2 * gap + 1));
-  const cv::Rect image(0, 0, frame.bgr.cols, frame.bgr.rows);
+  std::vector<cv::Mat> masks;
+  std::vector<cv::Rect> boxes;
   for (const ObjectCandidate& o : p.scene.objects) {
-    p.grown_box.push_back(((o.box + cv::Size(2 * gap, 2 * gap)) - cv::Point(gap, gap)) & image);
-    p.grown.emplace_back();
-    cv::dilate(o.mask(p.grown_box.back()), p.grown.back(), kernel);
+    masks.push_back(o.mask);
+    boxes.push_back(o.box);
   }
+  p.near.emplace(std::move(masks), std::move(boxes), std::max(config.merge_gap_px, 1));
   return p;
 }
 

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
+
+#include "macsi/common/error.h"
 
 namespace macsi::experiments {
 
@@ -38,17 +41,16 @@ std::vector<perception::StaticSegment> MergeTouching(const std::vector<perceptio
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * gap + 1, 2 * gap + 1));
-  for (int i = 0; i < n; ++i) {
-    const cv::Rect grown = (in[i].box + cv::Size(2 * gap, 2 * gap)) - cv::Point(gap, gap);
-    cv::Mat dilated;
-    cv::dilate(in[i].mask, dilated, kernel);
-    for (int j = i + 1; j < n; ++j) {
-      if ((grown & in[j].box).area() == 0) continue;
-      const cv::Rect roi = grown & in[j].box & cv::Rect(0, 0, dilated.cols, dilated.rows);
-      if (cv::countNonZero(dilated(roi) & in[j].mask(roi)) > 0) parent[find(j)] = find(i);
-    }
+  std::vector<cv::Mat> masks;
+  std::vector<cv::Rect> boxes;
+  for (const perception::StaticSegment& s : in) {
+    masks.push_back(s.mask);
+    boxes.push_back(s.box);
   }
+  const MaskProximity near(std::move(masks), std::move(boxes), gap);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (near.Touch(i, j)) parent[find(j)] = find(i);
   std::vector<perception::StaticSegment> out;
   std::vector<int> slot(n, -1);
   for (int i = 0; i < n; ++i) {
@@ -74,6 +76,24 @@ std::vector<perception::StaticSegment> MergeTouching(const std::vector<perceptio
 }
 
 }  // namespace
+
+MaskProximity::MaskProximity(std::vector<cv::Mat> masks, std::vector<cv::Rect> boxes, int gap)
+    : masks_(std::move(masks)), boxes_(std::move(boxes)) {
+  MACSI_CHECK(masks_.size() == boxes_.size() && gap >= 0);
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * gap + 1, 2 * gap + 1));
+  for (size_t i = 0; i < masks_.size(); ++i) {
+    const cv::Rect image(0, 0, masks_[i].cols, masks_[i].rows);
+    grown_box_.push_back(((boxes_[i] + cv::Size(2 * gap, 2 * gap)) - cv::Point(gap, gap)) & image);
+    grown_.emplace_back();
+    cv::dilate(masks_[i](grown_box_.back()), grown_.back(), kernel);
+  }
+}
+
+bool MaskProximity::Touch(int i, int j) const {
+  const cv::Rect both = grown_box_[i] & boxes_[j];
+  if (both.area() == 0) return false;
+  return cv::countNonZero(grown_[i](both - grown_box_[i].tl()) & masks_[j](both)) > 0;
+}
 
 perception::StaticSegmenterConfig StillSceneSegments() {
   perception::StaticSegmenterConfig c;

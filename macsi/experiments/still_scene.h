@@ -77,6 +77,23 @@ struct StillScene {
 StillScene ObserveStillScene(const RgbdFrame& frame, const Proprioception* proprioception,
                              const std::vector<Vec3>& home_hands, const StillSceneConfig& config);
 
+/// Which of a set of masks come within `gap` pixels of one another: each mask is dilated by the
+/// gap (an ellipse) within its bounding box grown by the gap, once, and pairs are tested there.
+/// The masks are image-sized CV_8U; only the region of each box is read.
+class MaskProximity {
+ public:
+  MaskProximity(std::vector<cv::Mat> masks, std::vector<cv::Rect> boxes, int gap);
+  /// Whether mask j has a pixel within the gap of mask i (symmetric but for rounding at the
+  /// image border).
+  bool Touch(int i, int j) const;
+  int size() const { return static_cast<int>(masks_.size()); }
+
+ private:
+  std::vector<cv::Mat> masks_;
+  std::vector<cv::Rect> boxes_, grown_box_;
+  std::vector<cv::Mat> grown_;  // each mask dilated by the gap, within grown_box_
+};
+
 /// The frame with the candidates drawn (boxes, mask outlines, centroids), for humans.
 cv::Mat DrawStillScene(const RgbdFrame& frame, const StillScene& scene);
 

@@ -15,6 +15,23 @@
 namespace macsi::experiments {
 namespace {
 
+// Two squares with two empty columns between them touch within a gap of 3 px and not of 2; a
+// mask in the image's corner, whose grown box the image clips, touches neither.
+TEST(MaskProximityTest, MasksTouchWithinTheGap) {
+  cv::Mat a(40, 60, CV_8UC1, cv::Scalar(0)), b = a.clone(), corner = a.clone();
+  const cv::Rect ra(10, 10, 8, 8), rb(20, 12, 6, 6), rc(0, 0, 3, 3);
+  a(ra).setTo(255);
+  b(rb).setTo(255);
+  corner(rc).setTo(255);
+  const MaskProximity wide({a, b, corner}, {ra, rb, rc}, 3), narrow({a, b, corner}, {ra, rb, rc}, 2);
+  EXPECT_TRUE(wide.Touch(0, 1));
+  EXPECT_TRUE(wide.Touch(1, 0));
+  EXPECT_FALSE(narrow.Touch(0, 1));
+  EXPECT_FALSE(wide.Touch(0, 2));
+  EXPECT_FALSE(wide.Touch(2, 1));
+  EXPECT_EQ(wide.size(), 3);
+}
+
 // The chicken standing, tail away from the robot, as the biased caregiver presents it: seen from
 // above its head is 5-9 cm nearer the sensor than the body around it, and the segmenter cuts the
 // body off along that discontinuity and along the crease at the tail.
