@@ -372,7 +372,7 @@ struct Caregiver::Impl {
         const Vec3 part_top(bulkiest->centre().x(), bulkiest->centre().y(), bulkiest->hi.z());
         Pose over = HandPoseFor(part_top, yaw);
         over.translation().z() = above_z;
-        Pose onto = HandPoseFor(Vec3(part_top.x(), part_top.y(), bulkiest->centre().z()), yaw);
+        const Pose onto = HandPoseFor(Vec3(part_top.x(), part_top.y(), bulkiest->centre().z()), yaw);
         MoveTo(above);
         MoveTo(over);
         Run(observer);

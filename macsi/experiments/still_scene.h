@@ -83,8 +83,7 @@ StillScene ObserveStillScene(const RgbdFrame& frame, const Proprioception* propr
 class MaskProximity {
  public:
   MaskProximity(std::vector<cv::Mat> masks, std::vector<cv::Rect> boxes, int gap);
-  /// Whether mask j has a pixel within the gap of mask i (symmetric but for rounding at the
-  /// image border).
+  /// Whether mask j has a pixel within the gap of mask i (symmetric in i and j).
   bool Touch(int i, int j) const;
   int size() const { return static_cast<int>(masks_.size()); }
 
