@@ -389,15 +389,24 @@ bool CaregiverHand::InViewAt(const Pose& hand, const CameraModel& camera) const 
   return false;
 }
 
+std::vector<int> CaregiverHand::ObjectCollisionGeoms(const std::string& id) const {
+  const mjModel* m = MujocoAccess::model(world_);
+  const CompiledObject& o = MujocoAccess::objects(world_)[ObjectIndex(id)];
+  std::vector<int> out;
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int b = m->geom_bodyid[g];
+    if (b >= o.first_body && b <= o.last_body && Collides(m, g)) out.push_back(g);
+  }
+  return out;
+}
+
 Aabb CaregiverHand::ObjectBoundsAt(const std::string& id, const Pose& T_robot_object) const {
   const mjModel* m = MujocoAccess::model(world_);
   const mjData* d = MujocoAccess::data(world_);
   const CompiledObject& o = MujocoAccess::objects(world_)[ObjectIndex(id)];
   const Pose T_root_inv = BodyPose(d, o.body).inverse();
   Aabb box;
-  for (int g = 0; g < m->ngeom; ++g) {
-    const int b = m->geom_bodyid[g];
-    if (b < o.first_body || b > o.last_body || !Collides(m, g)) continue;
+  for (int g : ObjectCollisionGeoms(id)) {
     const Aabb gb = GeomAabb(m, g, T_robot_object * (T_root_inv * GeomPose(d, g)));
     box.Extend(gb.lo, gb.hi);
   }
@@ -413,12 +422,8 @@ Aabb CaregiverHand::ObjectBounds(const std::string& id) const {
 std::vector<Aabb> CaregiverHand::ObjectGeomBounds(const std::string& id) const {
   const mjModel* m = MujocoAccess::model(world_);
   const mjData* d = MujocoAccess::data(world_);
-  const CompiledObject& o = MujocoAccess::objects(world_)[ObjectIndex(id)];
   std::vector<Aabb> out;
-  for (int g = 0; g < m->ngeom; ++g) {
-    const int b = m->geom_bodyid[g];
-    if (b >= o.first_body && b <= o.last_body && Collides(m, g)) out.push_back(GeomAabb(m, g, GeomPose(d, g)));
-  }
+  for (int g : ObjectCollisionGeoms(id)) out.push_back(GeomAabb(m, g, GeomPose(d, g)));
   return out;
 }
 

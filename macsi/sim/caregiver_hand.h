@@ -158,6 +158,8 @@ class CaregiverHand {
   void SetCollisions(bool on);
   bool HandOverlapsAnObject() const;
   int ObjectIndex(const std::string& id) const;
+  /// Ids of object id's colliding geoms, in model order.
+  std::vector<int> ObjectCollisionGeoms(const std::string& id) const;
 
   World& world_;
   CaregiverHandConfig config_;
