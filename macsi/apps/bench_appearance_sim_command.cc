@@ -96,7 +96,8 @@ void AddBenchAppearanceStability(CLI::App& bench) {
       "appearance model (default configuration, or --config) and recognised after each change: 'again' "
       "(same pose, new depth noise), moved by 5, 20 and 80 mm, turned by 5, 15, 30 and 90 degrees, and "
       "every other resting side. Prints per change the likelihood's quartiles and the share at or above "
-      "the new-view thresholds 0.07 (III-B), 0.10 (III-A) and 0.25 (the default).");
+      "the new-view thresholds 0.07 (III-B), 0.10 (III-A) and 0.25 (the default), and the median per "
+      "object and per resting side of the base pose (per_object, per_side).");
   cmd->callback([opt] {
     const sim::ObjectCatalogue catalogue = sim::ObjectCatalogue::LoadToys(sim::DefaultAssetDir());
     const std::vector<std::string> ids = opt->objects.empty() ? sim::ExperimentIIIBObjects() : SplitList(opt->objects);

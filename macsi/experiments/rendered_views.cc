@@ -114,6 +114,9 @@ nlohmann::json MeasureViewStability(const sim::ObjectCatalogue& catalogue, const
 
   std::map<std::string, std::vector<double>> all;                              // by change
   std::map<std::string, std::map<std::string, std::vector<double>>> by_object;  // by object, change
+  // by object, resting side of the base pose, change; and the bases learned on each side
+  std::map<std::string, std::map<std::string, std::map<std::string, std::vector<double>>>> by_side;
+  std::map<std::string, std::map<std::string, int>> side_bases;
   int not_seen = 0, done = 0;
   auto base_done = [&] {
     if (on_base) on_base(++done);
@@ -135,6 +138,7 @@ nlohmann::json MeasureViewStability(const sim::ObjectCatalogue& catalogue, const
         base_done();
         continue;
       }
+      ++side_bases[id][base.side];
       auto score = [&](const std::string& change, const sim::ObjectPlacement& p) {
         const std::optional<Seen> seen = Look(catalogue, p, rng.NextU64(), home_hands, config.still);
         if (!seen) {
@@ -144,6 +148,7 @@ nlohmann::json MeasureViewStability(const sim::ObjectCatalogue& catalogue, const
         const double l = model.Recognize(seen->input).BestLikelihood();
         all[change].push_back(l);
         by_object[id][change].push_back(l);
+        by_side[id][base.side][change].push_back(l);
       };
       score("again", base);
       for (size_t i = 0; i < config.moves_m.size(); ++i) {
@@ -191,6 +196,12 @@ nlohmann::json MeasureViewStability(const sim::ObjectCatalogue& catalogue, const
   }
   for (const auto& [id, per] : by_object)
     for (const auto& [c, v] : per) out["per_object"][id][c] = QuartilesOf(v).median;
+  for (const auto& [id, sides] : side_bases)
+    for (const auto& [side, n] : sides) {
+      nlohmann::json& js = out["per_side"][id][side];
+      js["bases"] = n;
+      for (const auto& [c, v] : by_side[id][side]) js[c] = QuartilesOf(v).median;
+    }
   out["not_seen"] = not_seen;
   return out;
 }

@@ -47,6 +47,14 @@ TEST(ViewStabilityTest, AViewMatchesItsOwnPoseBetterThanAnotherSideAndTheRunRepe
     EXPECT_LE(c["q3"].get<double>(), 1.0);
   }
   EXPECT_GT(j["changes"][0]["median"].get<double>(), j["changes"][3]["median"].get<double>());
+  // per resting side of the base pose: every learned base counted once, on a side of the bear
+  int bases = 0;
+  for (const auto& [side, js] : j.at("per_side").at("red_bear").items()) {
+    EXPECT_TRUE(side == "sitting" || side == "on_front") << side;
+    bases += js.at("bases").get<int>();
+    EXPECT_TRUE(js.contains("again")) << js.dump();
+  }
+  EXPECT_EQ(bases, 2);
   EXPECT_EQ(j, MeasureViewStability(catalogue, {"red_bear"}, config, hands, appearance::AppearanceConfig{}));
   config.bases = 0;
   EXPECT_THROW(MeasureViewStability(catalogue, {"red_bear"}, config, hands, {}), Error);
