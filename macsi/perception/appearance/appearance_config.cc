@@ -26,6 +26,7 @@ void VisitKeypoints(KeypointConfig& c, V& v) {
   v("max_keypoints", c.max_keypoints);
   v("sift_contrast_threshold", c.sift_contrast_threshold);
   v("sift_edge_threshold", c.sift_edge_threshold);
+  v("pre_blur_px", c.pre_blur_px);
   v("orb_fast_threshold", c.orb_fast_threshold);
   v("orb_upscale", c.orb_upscale);
   v("orb_patch_size", c.orb_patch_size);
@@ -164,6 +165,7 @@ void AppearanceConfig::Validate() const {
   AtLeast("keypoints.max_keypoints", keypoints.max_keypoints, 1);
   Positive("keypoints.sift_contrast_threshold", keypoints.sift_contrast_threshold);
   Positive("keypoints.sift_edge_threshold", keypoints.sift_edge_threshold);
+  AtLeast("keypoints.pre_blur_px", keypoints.pre_blur_px, 0);
   AtLeast("keypoints.orb_fast_threshold", keypoints.orb_fast_threshold, 1);
   AtLeast("keypoints.orb_upscale", keypoints.orb_upscale, 1);
   AtLeast("keypoints.orb_patch_size", keypoints.orb_patch_size, 7);

@@ -75,7 +75,9 @@ void DetectKeypoints(const cv::Mat& grey, const cv::Mat& mask, const CropFrame& 
   if (cfg.type == KeypointType::kSift) {
     cv::Ptr<cv::SIFT> sift = cv::SIFT::create(cfg.max_keypoints, 3, cfg.sift_contrast_threshold,
                                               cfg.sift_edge_threshold, 1.6);
-    sift->detectAndCompute(grey, mask, kps, desc);
+    cv::Mat input = grey;
+    if (cfg.pre_blur_px > 0) cv::GaussianBlur(grey, input, cv::Size(0, 0), cfg.pre_blur_px);
+    sift->detectAndCompute(input, mask, kps, desc);
     RootSift(&desc);
   } else {
     upscale = cfg.orb_upscale;

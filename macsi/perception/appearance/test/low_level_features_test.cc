@@ -1,5 +1,6 @@
 #include "macsi/perception/appearance/low_level_features.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -52,6 +53,28 @@ TEST(LowLevelFeaturesTest, FeaturesLieOnTheMask) {
   }
   // RootSIFT descriptors have unit L2 norm
   EXPECT_NEAR(cv::norm(f.descriptors.row(0)), 1.0, 1e-3);
+}
+
+TEST(LowLevelFeaturesTest, PreBlurKeepsFewerKeypointsOnTheMask) {
+  // blurring the crop before detection removes the finest scales: fewer keypoints, none smaller
+  // than the smallest found without it, still on the mask
+  const auto o = MakeSyntheticObject(1);
+  AppearanceConfig plain, blurred;
+  blurred.keypoints.pre_blur_px = 2.0;
+  const LowLevelFeatures a = ExtractLowLevelFeatures({o.bgr, o.mask, {}}, plain);
+  const LowLevelFeatures b = ExtractLowLevelFeatures({o.bgr, o.mask, {}}, blurred);
+  ASSERT_GT(b.keypoints.size(), 5u);
+  EXPECT_LT(b.keypoints.size(), a.keypoints.size());
+  EXPECT_EQ(b.descriptors.rows, static_cast<int>(b.keypoints.size()));
+  float smallest_a = 1e9f, smallest_b = 1e9f;
+  for (const Keypoint& k : a.keypoints) smallest_a = std::min(smallest_a, k.scale);
+  for (const Keypoint& k : b.keypoints) smallest_b = std::min(smallest_b, k.scale);
+  EXPECT_GE(smallest_b, smallest_a);
+  cv::Mat near_mask;
+  cv::dilate(o.mask, near_mask, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(9, 9)));
+  for (const Keypoint& k : b.keypoints) EXPECT_TRUE(near_mask.at<uint8_t>(cvRound(k.y), cvRound(k.x)));
+  blurred.keypoints.pre_blur_px = -1;
+  EXPECT_THROW(blurred.Validate(), Error);
 }
 
 TEST(LowLevelFeaturesTest, CropIsScaleNormalised) {
