@@ -65,7 +65,8 @@ struct ViewStabilityConfig {
 /// `per_object` (per object and change, the median likelihood), `per_side` (per object and
 /// resting side of the base pose: `bases`, the base poses learned on that side, and per change
 /// the median likelihood; "other_side" is every other side seen from that base), `not_seen`
-/// (renders perception found no object in, left out). Deterministic for a seed. Throws macsi::Error on an unknown id.
+/// (renders perception found no object in, left out). Deterministic for a seed. Throws
+/// macsi::Error on an unknown id.
 /// on_base (optional) is called with the number of base poses done after each one.
 nlohmann::json MeasureViewStability(const sim::ObjectCatalogue& catalogue, const std::vector<std::string>& ids,
                                     const ViewStabilityConfig& config, const std::vector<Vec3>& home_hands,

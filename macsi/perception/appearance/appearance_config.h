@@ -44,9 +44,9 @@ struct KeypointConfig {
   int max_keypoints = 400;                ///< strongest responses kept per view
   double sift_contrast_threshold = 0.01;  ///< OpenCV SIFT contrastThreshold
   double sift_edge_threshold = 10;        ///< OpenCV SIFT edgeThreshold
-  /// Gaussian blur of the crop before keypoint detection and description (sigma, crop pixels;
-  /// 0: none). Off by default: see the appearance README (how well a view matches) for what
-  /// 2.0 does to rendered toys and to COIL-20.
+  /// SIFT only: Gaussian blur of the crop before keypoint detection and description (sigma,
+  /// crop pixels; 0: none). Off by default: see the appearance README (how well a view matches)
+  /// for what 2.0 does to rendered toys, to COIL-20 and to experiment III-A.
   double pre_blur_px = 0;
   int orb_fast_threshold = 10;            ///< OpenCV ORB fastThreshold
   double orb_upscale = 2.0;               ///< ORB runs on the crop enlarged by this factor
