@@ -188,8 +188,8 @@ double RightEdgeY(const std::vector<Vec3>& points, const ObjectCandidate& o) {
 // aside, none too small), with what tells which touch which.
 struct Parts {
   StillScene scene;
-  std::optional<MaskProximity> near;
-  bool Touch(int i, int j) const { return near->Touch(i, j); }
+  MaskProximity near;
+  bool Touch(int i, int j) const { return near.Touch(i, j); }
 };
 
 Parts SegmentParts(const RgbdFrame& frame, const StillSceneConfig& config) {
@@ -208,7 +208,7 @@ Parts SegmentParts(const RgbdFrame& frame, const StillSceneConfig& config) {
     masks.push_back(o.mask);
     boxes.push_back(o.box);
   }
-  p.near.emplace(std::move(masks), std::move(boxes), std::max(config.merge_gap_px, 1));
+  p.near = MaskProximity(std::move(masks), std::move(boxes), std::max(config.merge_gap_px, 1));
   return p;
 }
 

@@ -82,6 +82,7 @@ StillScene ObserveStillScene(const RgbdFrame& frame, const Proprioception* propr
 /// The masks are image-sized CV_8U; only the region of each box is read.
 class MaskProximity {
  public:
+  MaskProximity() = default;  ///< no masks
   MaskProximity(std::vector<cv::Mat> masks, std::vector<cv::Rect> boxes, int gap);
   /// Whether mask j has a pixel within the gap of mask i (symmetric in i and j).
   bool Touch(int i, int j) const;
