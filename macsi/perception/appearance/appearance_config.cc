@@ -19,6 +19,7 @@ void VisitCrop(CropConfig& c, V& v) {
   v("max_depth_deviation_m", c.max_depth_deviation_m);
   v("scale_steps_per_octave", c.scale_steps_per_octave);
   v("pixel_lattice", c.pixel_lattice);
+  v("learn_phase_shifts", c.learn_phase_shifts);
 }
 template <typename V>
 void VisitKeypoints(KeypointConfig& c, V& v) {
@@ -192,6 +193,8 @@ void AppearanceConfig::Validate() const {
   AtLeast("mid.angle_bins", mid.angle_bins, 1);
   AtLeast("mid.orientation_bins", mid.orientation_bins, 1);
   AtLeast("crop.scale_steps_per_octave", crop.scale_steps_per_octave, 0);
+  if (crop.learn_phase_shifts < 0 || crop.learn_phase_shifts > 3)
+    Fail("appearance config: crop.learn_phase_shifts must be 0, 1, 2 or 3, got ", crop.learn_phase_shifts);
   AtLeast("mid.distance_bins", mid.distance_bins, 1);
   AtLeast("mid.colour_direction_bins", mid.colour_direction_bins, 1);
   AtLeast("recognition.query_words", recognition.query_words, 1);

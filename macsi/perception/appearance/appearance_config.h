@@ -36,6 +36,11 @@ struct CropConfig {
   /// When enlarging, the crop is a window of the whole image resampled on one pixel lattice, so
   /// the same image gives the same crop pixels wherever the box starts.
   bool pixel_lattice = false;
+  /// Learning also adds to the view the features of the crop resampled half an input pixel
+  /// off: 1 along x, 2 along x and y, 3 along x, y and both (0: none). The view then holds
+  /// keypoints of several sampling phases, as a moved object shows them; recognition and the
+  /// choice of the view to update use the unshifted crop only.
+  int learn_phase_shifts = 0;
 };
 
 /// Keypoints (the paper's SURF points; SIFT by default here).

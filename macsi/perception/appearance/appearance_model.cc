@@ -203,10 +203,20 @@ Recognition AppearanceModel::RecognizeFiltered(const LowLevelFeatures& f,
 }
 
 LearnOutcome AppearanceModel::Learn(const AppearanceInput& input, std::string_view label) {
-  return Learn(Extract(input), label);
+  const LowLevelFeatures f = Extract(input);
+  static const cv::Point2d kPhases[3] = {{0.5, 0}, {0, 0.5}, {0.5, 0.5}};
+  std::vector<LowLevelFeatures> shifted;
+  for (int k = 0; k < config_.crop.learn_phase_shifts; ++k)
+    shifted.push_back(ExtractLowLevelFeatures(input, config_, kPhases[k]));
+  return LearnFeatures(f, shifted, label);
 }
 
 LearnOutcome AppearanceModel::Learn(const LowLevelFeatures& f, std::string_view label) {
+  return LearnFeatures(f, {}, label);
+}
+
+LearnOutcome AppearanceModel::LearnFeatures(const LowLevelFeatures& f, const std::vector<LowLevelFeatures>& shifted,
+                                            std::string_view label) {
   LearnOutcome out;
   out.features = f.num_features();
   if (f.descriptors.rows > 0 && f.descriptors.cols != keypoint_words_.dim())
@@ -240,31 +250,35 @@ LearnOutcome AppearanceModel::Learn(const LowLevelFeatures& f, std::string_view 
     }
   }
 
-  // quantise with word creation
-  FeatureWords words;
-  words.keypoint.resize(f.keypoints.size());
-  for (int i = 0; i < f.descriptors.rows; ++i) {
-    bool created = false;
-    words.keypoint[i] = {keypoint_words_.Learn(f.descriptors.ptr<float>(i), &created)};
-    out.new_keypoint_words += created;
-  }
-  words.superpixel.resize(f.superpixels.size());
-  for (size_t s = 0; s < f.superpixels.size(); ++s) {
-    bool created = false;
-    words.superpixel[s] = {colour_words_.Learn(&f.superpixels[s].lab[0], &created)};
-    out.new_colour_words += created;
-  }
+  // quantise with word creation: the image and its phase-shifted resamplings
   SparseCounts acc;
-  for (const MidFeature& m : ComputeMidFeatures(f, words, config_.mid)) {
-    const auto [id, inserted] = mid_ids_.Insert(m.key);
-    if (inserted) {
-      mid_kinds_.push_back(static_cast<uint8_t>(m.kind));
-      index_.SetWordChannel(id, Channel(m.kind));
-      ++out.new_mid_words;
+  auto quantise = [&](const LowLevelFeatures& g) {
+    FeatureWords words;
+    words.keypoint.resize(g.keypoints.size());
+    for (int i = 0; i < g.descriptors.rows; ++i) {
+      bool created = false;
+      words.keypoint[i] = {keypoint_words_.Learn(g.descriptors.ptr<float>(i), &created)};
+      out.new_keypoint_words += created;
     }
-    acc.push_back({id, m.weight});
-  }
+    words.superpixel.resize(g.superpixels.size());
+    for (size_t s = 0; s < g.superpixels.size(); ++s) {
+      bool created = false;
+      words.superpixel[s] = {colour_words_.Learn(&g.superpixels[s].lab[0], &created)};
+      out.new_colour_words += created;
+    }
+    for (const MidFeature& m : ComputeMidFeatures(g, words, config_.mid)) {
+      const auto [id, inserted] = mid_ids_.Insert(m.key);
+      if (inserted) {
+        mid_kinds_.push_back(static_cast<uint8_t>(m.kind));
+        index_.SetWordChannel(id, Channel(m.kind));
+        ++out.new_mid_words;
+      }
+      acc.push_back({id, m.weight});
+    }
+  };
+  quantise(f);
   MACSI_CHECK(!acc.empty());
+  for (const LowLevelFeatures& g : shifted) quantise(g);
 
   if (entity < 0) {
     entity = static_cast<int64_t>(entities_.size());

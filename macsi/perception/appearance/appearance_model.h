@@ -239,6 +239,10 @@ class AppearanceModel {
 
   /// Features of a region holding several connected entities (larger crop).
   LowLevelFeatures ExtractWhole(const AppearanceInput& input) const;
+  /// Learn, with the features of phase-shifted resamplings of the same image added to the view
+  /// it chooses (crop.learn_phase_shifts).
+  LearnOutcome LearnFeatures(const LowLevelFeatures& f, const std::vector<LowLevelFeatures>& shifted,
+                             std::string_view label);
   FeatureWords QueryWords(const LowLevelFeatures& f) const;
   Query PrepareQuery(const LowLevelFeatures& f) const;
   Recognition RecognizeFiltered(const LowLevelFeatures& f,

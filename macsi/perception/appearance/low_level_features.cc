@@ -185,7 +185,8 @@ void ExtractSuperpixels(const cv::Mat& crop_bgr, const cv::Mat& mask, const Crop
 
 int DescriptorDim(KeypointType type) { return type == KeypointType::kOrb ? 256 : 128; }
 
-LowLevelFeatures ExtractLowLevelFeatures(const AppearanceInput& input, const AppearanceConfig& config) {
+LowLevelFeatures ExtractLowLevelFeatures(const AppearanceInput& input, const AppearanceConfig& config,
+                                         cv::Point2d phase) {
   const cv::Mat& image = input.bgr;
   if (image.empty()) Fail("appearance input: empty image");
   if (image.type() != CV_8UC3 && image.type() != CV_8UC1)
@@ -241,11 +242,23 @@ LowLevelFeatures ExtractLowLevelFeatures(const AppearanceInput& input, const App
     frame.origin = {static_cast<double>(roi.x), static_cast<double>(roi.y)};
     const cv::Size crop_size(std::max(1, static_cast<int>(std::lround(roi.width * scale))),
                              std::max(1, static_cast<int>(std::lround(roi.height * scale))));
-    const int interp = scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR;
     const cv::Mat bgr = colour(image(roi));
-    if (crop_size == roi.size()) crop_bgr = bgr.clone();
-    else cv::resize(bgr, crop_bgr, crop_size, 0, 0, interp);
-    cv::resize(mask(roi), crop_mask, crop_size, 0, 0, cv::INTER_NEAREST);
+    if (phase != cv::Point2d(0, 0) && scale > 1) {
+      // the same crop sampled phase input pixels off: crop pixel c samples roi position
+      // phase + (c + 0.5) / scale - 0.5
+      frame.origin += phase;
+      const cv::Matx23d from_crop(1 / scale, 0, phase.x + 0.5 / scale - 0.5, 0, 1 / scale,
+                                  phase.y + 0.5 / scale - 0.5);
+      cv::warpAffine(bgr, crop_bgr, from_crop, crop_size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                     cv::BORDER_REPLICATE);
+      cv::warpAffine(mask(roi), crop_mask, from_crop, crop_size, cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
+                     cv::BORDER_CONSTANT, cv::Scalar(0));
+    } else {
+      const int interp = scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR;
+      if (crop_size == roi.size()) crop_bgr = bgr.clone();
+      else cv::resize(bgr, crop_bgr, crop_size, 0, 0, interp);
+      cv::resize(mask(roi), crop_mask, crop_size, 0, 0, cv::INTER_NEAREST);
+    }
   }
   cv::cvtColor(crop_bgr, grey, cv::COLOR_BGR2GRAY);
 

@@ -55,7 +55,10 @@ int DescriptorDim(KeypointType type);
 
 /// Extracts the features of the entity under input.mask. Throws macsi::Error on malformed
 /// input (wrong types or sizes). An empty mask region gives no features.
-LowLevelFeatures ExtractLowLevelFeatures(const AppearanceInput& input, const AppearanceConfig& config);
+/// phase shifts the crop's sampling by that many input pixels (crop.learn_phase_shifts); it
+/// applies to the enlarged, off-lattice crop only and is ignored otherwise.
+LowLevelFeatures ExtractLowLevelFeatures(const AppearanceInput& input, const AppearanceConfig& config,
+                                         cv::Point2d phase = {0, 0});
 
 /// The features whose position in the input image falls on a nonzero pixel of mask (inside =
 /// true) or on a zero pixel (inside = false); adjacency and keypoint-superpixel links are

@@ -158,6 +158,32 @@ TEST(AppearanceModelTest, SameViewReinforcesOtherViewCreates) {
   EXPECT_GT(s.memory_bytes, 0u);
 }
 
+TEST(AppearanceModelTest, PhaseShiftedLearningMatchesASubPixelMoveBetter) {
+  // small objects in a frame (enlarged crops), seen again a fraction of a pixel away: a view
+  // learned with its phase-shifted resamplings matches them better, and is chosen as before
+  AppearanceConfig shifted_cfg;
+  shifted_cfg.crop.learn_phase_shifts = 3;
+  double plain_sum = 0, shifted_sum = 0;
+  for (uint64_t seed : {21, 22, 23}) {
+    const SyntheticObject big = MakeSyntheticObject(seed, 256);
+    SyntheticObject o;
+    o.bgr = cv::Mat(480, 640, CV_8UC3, cv::Scalar(0, 0, 0));
+    o.mask = cv::Mat(480, 640, CV_8UC1, cv::Scalar(0));
+    cv::resize(big.bgr, o.bgr(cv::Rect(300, 200, 72, 72)), cv::Size(72, 72), 0, 0, cv::INTER_AREA);
+    cv::resize(big.mask, o.mask(cv::Rect(300, 200, 72, 72)), cv::Size(72, 72), 0, 0, cv::INTER_NEAREST);
+    AppearanceModel plain, shifted(shifted_cfg);
+    const LearnOutcome a = plain.Learn(In(o), "toy");
+    const LearnOutcome b = shifted.Learn(In(o), "toy");
+    EXPECT_TRUE(a.new_view && b.new_view);
+    EXPECT_EQ(shifted.ViewsOfLabel("toy"), 1);
+    EXPECT_GT(shifted.Stats().mid_words, plain.Stats().mid_words);
+    const SyntheticObject moved = WarpObject(o, 0, 1.0, {0.3f, 0.6f}, 1, seed);
+    plain_sum += plain.Recognize(In(moved)).views.at(0).likelihood;
+    shifted_sum += shifted.Recognize(In(moved)).views.at(0).likelihood;
+  }
+  EXPECT_GT(shifted_sum, plain_sum) << "plain " << plain_sum << ", shifted " << shifted_sum;
+}
+
 TEST(AppearanceModelTest, FeaturelessInputLeavesTheModelUntouched) {
   AppearanceModel m = Trained(1);
   const std::string before = m.Serialize();

@@ -77,6 +77,30 @@ TEST(LowLevelFeaturesTest, PreBlurKeepsFewerKeypointsOnTheMask) {
   EXPECT_THROW(blurred.Validate(), Error);
 }
 
+TEST(LowLevelFeaturesTest, PhaseShiftResamplesAnEnlargedCropOnly) {
+  // the object small in the frame: its crop is enlarged, and half a pixel of phase gives other
+  // crop pixels, with keypoints still mapped back onto the object in the image
+  const auto o = MakeSyntheticObject(4, 256);
+  const auto [frame, mask] = InFrame(o, cv::Rect(300, 200, 72, 72), cv::Scalar(0, 0, 0), false);
+  AppearanceConfig cfg;
+  const LowLevelFeatures plain = ExtractLowLevelFeatures({frame, mask, {}}, cfg);
+  const LowLevelFeatures shifted = ExtractLowLevelFeatures({frame, mask, {}}, cfg, {0.5, 0.5});
+  ASSERT_GT(plain.keypoints.size(), 20u);
+  ASSERT_GT(shifted.keypoints.size(), 20u);
+  EXPECT_FALSE(plain.keypoints.size() == shifted.keypoints.size() &&
+               cv::norm(plain.descriptors, shifted.descriptors, cv::NORM_INF) == 0);
+  cv::Mat near_mask;
+  cv::dilate(mask, near_mask, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(9, 9)));
+  for (const Keypoint& k : shifted.keypoints) EXPECT_TRUE(near_mask.at<uint8_t>(cvRound(k.y), cvRound(k.x)));
+  // a crop that is not enlarged ignores the phase
+  const LowLevelFeatures big = ExtractLowLevelFeatures({o.bgr, o.mask, {}}, cfg);
+  const LowLevelFeatures big_shifted = ExtractLowLevelFeatures({o.bgr, o.mask, {}}, cfg, {0.5, 0.5});
+  ASSERT_EQ(big.keypoints.size(), big_shifted.keypoints.size());
+  EXPECT_EQ(cv::norm(big.descriptors, big_shifted.descriptors, cv::NORM_INF), 0);
+  cfg.crop.learn_phase_shifts = 4;
+  EXPECT_THROW(cfg.Validate(), Error);
+}
+
 TEST(LowLevelFeaturesTest, CropIsScaleNormalised) {
   // the same object at half size in a larger frame gives the crop coordinates of the original
   const auto o = MakeSyntheticObject(2, 256);
