@@ -20,6 +20,8 @@ void VisitCrop(CropConfig& c, V& v) {
   v("scale_steps_per_octave", c.scale_steps_per_octave);
   v("pixel_lattice", c.pixel_lattice);
   v("learn_phase_shifts", c.learn_phase_shifts);
+  v("learn_turns_deg", c.learn_turns_deg);
+  v("learn_turn_steps", c.learn_turn_steps);
 }
 template <typename V>
 void VisitKeypoints(KeypointConfig& c, V& v) {
@@ -195,6 +197,9 @@ void AppearanceConfig::Validate() const {
   AtLeast("crop.scale_steps_per_octave", crop.scale_steps_per_octave, 0);
   if (crop.learn_phase_shifts < 0 || crop.learn_phase_shifts > 3)
     Fail("appearance config: crop.learn_phase_shifts must be 0, 1, 2 or 3, got ", crop.learn_phase_shifts);
+  if (crop.learn_turns_deg < 0 || crop.learn_turns_deg > 180)
+    Fail("appearance config: crop.learn_turns_deg must be in [0, 180] degrees, got ", crop.learn_turns_deg);
+  AtLeast("crop.learn_turn_steps", crop.learn_turn_steps, 1);
   AtLeast("mid.distance_bins", mid.distance_bins, 1);
   AtLeast("mid.colour_direction_bins", mid.colour_direction_bins, 1);
   AtLeast("recognition.query_words", recognition.query_words, 1);

@@ -36,11 +36,15 @@ struct CropConfig {
   /// When enlarging, the crop is a window of the whole image resampled on one pixel lattice, so
   /// the same image gives the same crop pixels wherever the box starts.
   bool pixel_lattice = false;
-  /// Learning also adds to the view the features of the crop resampled half an input pixel
-  /// off: 1 along x, 2 along x and y, 3 along x, y and both (0: none). The view then holds
-  /// keypoints of several sampling phases, as a moved object shows them; recognition and the
-  /// choice of the view to update use the unshifted crop only.
+  /// Learning also adds to the view it chooses the features of other samplings of the same
+  /// crop, so that the view holds the keypoints a slightly moved or turned object shows: the
+  /// crop sampled half an input pixel off (1: along x, 2: and along y, 3: and along both; 0:
+  /// none), and turned in the image by ±learn_turns_deg, ±2 × learn_turns_deg, ... up to
+  /// learn_turn_steps multiples (learn_turns_deg 0: none). Recognition, and the choice of the
+  /// view to update, use the plain crop only. Applies to enlarged crops off the pixel lattice.
   int learn_phase_shifts = 0;
+  double learn_turns_deg = 0;
+  int learn_turn_steps = 1;
 };
 
 /// Keypoints (the paper's SURF points; SIFT by default here).

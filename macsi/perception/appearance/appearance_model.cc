@@ -206,8 +206,12 @@ LearnOutcome AppearanceModel::Learn(const AppearanceInput& input, std::string_vi
   const LowLevelFeatures f = Extract(input);
   static const cv::Point2d kPhases[3] = {{0.5, 0}, {0, 0.5}, {0.5, 0.5}};
   std::vector<LowLevelFeatures> shifted;
-  for (int k = 0; k < config_.crop.learn_phase_shifts; ++k)
-    shifted.push_back(ExtractLowLevelFeatures(input, config_, kPhases[k]));
+  const CropConfig& c = config_.crop;
+  for (int k = 0; k < c.learn_phase_shifts; ++k) shifted.push_back(ExtractLowLevelFeatures(input, config_, {kPhases[k]}));
+  if (c.learn_turns_deg > 0)
+    for (int k = 1; k <= c.learn_turn_steps; ++k)
+      for (double sign : {-1.0, 1.0})
+        shifted.push_back(ExtractLowLevelFeatures(input, config_, {{0, 0}, sign * k * c.learn_turns_deg}));
   return LearnFeatures(f, shifted, label);
 }
 

@@ -56,14 +56,18 @@ cv::Mat UnpackBits(const cv::Mat& binary) {
   return out;
 }
 
-// Where the crop lies in the input image: crop pixel (cx, cy) sits at input position
-// origin + (c + 0.5) / scale - 0.5.
+// Where the crop lies in the input image: crop position (cx, cy) sits at input position
+// to_image * (cx, cy, 1).
 struct CropFrame {
-  cv::Point2d origin;  // input position of the crop's corner, pixels
-  double scale = 1;    // crop pixels per input pixel
+  cv::Matx23d to_image = cv::Matx23d(1, 0, 0, 0, 1, 0);
+  // an axis-aligned crop: crop pixel c at origin + (c + 0.5) / scale - 0.5
+  static CropFrame Aligned(cv::Point2d origin, double scale) {
+    return {cv::Matx23d(1 / scale, 0, origin.x + 0.5 / scale - 0.5, 0, 1 / scale, origin.y + 0.5 / scale - 0.5)};
+  }
   cv::Point2f ToImage(float cx, float cy) const {
-    return {static_cast<float>(origin.x + (cx + 0.5) / scale - 0.5),
-            static_cast<float>(origin.y + (cy + 0.5) / scale - 0.5)};
+    const cv::Matx23d& a = to_image;
+    return {static_cast<float>(a(0, 0) * cx + a(0, 1) * cy + a(0, 2)),
+            static_cast<float>(a(1, 0) * cx + a(1, 1) * cy + a(1, 2))};
   }
 };
 
@@ -186,7 +190,7 @@ void ExtractSuperpixels(const cv::Mat& crop_bgr, const cv::Mat& mask, const Crop
 int DescriptorDim(KeypointType type) { return type == KeypointType::kOrb ? 256 : 128; }
 
 LowLevelFeatures ExtractLowLevelFeatures(const AppearanceInput& input, const AppearanceConfig& config,
-                                         cv::Point2d phase) {
+                                         const CropResampling& resampling) {
   const cv::Mat& image = input.bgr;
   if (image.empty()) Fail("appearance input: empty image");
   if (image.type() != CV_8UC3 && image.type() != CV_8UC1)
@@ -227,38 +231,44 @@ LowLevelFeatures ExtractLowLevelFeatures(const AppearanceInput& input, const App
   };
   cv::Mat crop_bgr, crop_mask, grey;
   CropFrame frame;
-  frame.scale = scale;
   if (config.crop.pixel_lattice && scale >= 1) {
     // the crop is a window of the whole image resampled at this scale: the same scene gives the
     // same crop pixels whatever the mask's exact bounding box
     const int u0 = static_cast<int>(std::floor(roi.x * scale)), v0 = static_cast<int>(std::floor(roi.y * scale));
     const int u1 = static_cast<int>(std::ceil(roi.br().x * scale)), v1 = static_cast<int>(std::ceil(roi.br().y * scale));
     const cv::Size crop_size(std::max(1, u1 - u0), std::max(1, v1 - v0));
-    frame.origin = {u0 / scale, v0 / scale};
+    frame = CropFrame::Aligned({u0 / scale, v0 / scale}, scale);
     const cv::Matx23d to_crop(scale, 0, 0.5 * scale - 0.5 - u0, 0, scale, 0.5 * scale - 0.5 - v0);
     cv::warpAffine(colour(image), crop_bgr, to_crop, crop_size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
     cv::warpAffine(mask, crop_mask, to_crop, crop_size, cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(0));
+  } else if (!resampling.identity() && scale > 1) {
+    // the crop sampled phase input pixels off and turned by turn_deg about its centre: crop
+    // position u sits at roi position rc + phase + R (u - cc) / scale (rc, cc: the centres)
+    const double s = scale;
+    const double t = resampling.turn_deg * CV_PI / 180, c = std::cos(t), sn = std::sin(t);
+    const double w = roi.width * s, h = roi.height * s;
+    const cv::Size crop_size(std::max(1, static_cast<int>(std::lround(std::abs(c) * w + std::abs(sn) * h))),
+                             std::max(1, static_cast<int>(std::lround(std::abs(sn) * w + std::abs(c) * h))));
+    const double ccx = crop_size.width / 2.0 - 0.5, ccy = crop_size.height / 2.0 - 0.5;
+    const double rcx = roi.width / 2.0 - 0.5 + resampling.phase.x, rcy = roi.height / 2.0 - 0.5 + resampling.phase.y;
+    const double a = c / s, b = -sn / s, d = sn / s, e = c / s;
+    const cv::Matx23d from_crop(a, b, rcx - a * ccx - b * ccy, d, e, rcy - d * ccx - e * ccy);
+    frame.to_image = from_crop;
+    frame.to_image(0, 2) += roi.x;
+    frame.to_image(1, 2) += roi.y;
+    const cv::Mat bgr = colour(image(roi));
+    cv::warpAffine(bgr, crop_bgr, from_crop, crop_size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+    cv::warpAffine(mask(roi), crop_mask, from_crop, crop_size, cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
+                   cv::BORDER_CONSTANT, cv::Scalar(0));
   } else {
-    frame.origin = {static_cast<double>(roi.x), static_cast<double>(roi.y)};
+    frame = CropFrame::Aligned({static_cast<double>(roi.x), static_cast<double>(roi.y)}, scale);
     const cv::Size crop_size(std::max(1, static_cast<int>(std::lround(roi.width * scale))),
                              std::max(1, static_cast<int>(std::lround(roi.height * scale))));
+    const int interp = scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR;
     const cv::Mat bgr = colour(image(roi));
-    if (phase != cv::Point2d(0, 0) && scale > 1) {
-      // the same crop sampled phase input pixels off: crop pixel c samples roi position
-      // phase + (c + 0.5) / scale - 0.5
-      frame.origin += phase;
-      const cv::Matx23d from_crop(1 / scale, 0, phase.x + 0.5 / scale - 0.5, 0, 1 / scale,
-                                  phase.y + 0.5 / scale - 0.5);
-      cv::warpAffine(bgr, crop_bgr, from_crop, crop_size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
-                     cv::BORDER_REPLICATE);
-      cv::warpAffine(mask(roi), crop_mask, from_crop, crop_size, cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
-                     cv::BORDER_CONSTANT, cv::Scalar(0));
-    } else {
-      const int interp = scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR;
-      if (crop_size == roi.size()) crop_bgr = bgr.clone();
-      else cv::resize(bgr, crop_bgr, crop_size, 0, 0, interp);
-      cv::resize(mask(roi), crop_mask, crop_size, 0, 0, cv::INTER_NEAREST);
-    }
+    if (crop_size == roi.size()) crop_bgr = bgr.clone();
+    else cv::resize(bgr, crop_bgr, crop_size, 0, 0, interp);
+    cv::resize(mask(roi), crop_mask, crop_size, 0, 0, cv::INTER_NEAREST);
   }
   cv::cvtColor(crop_bgr, grey, cv::COLOR_BGR2GRAY);
 

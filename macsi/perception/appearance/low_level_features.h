@@ -53,12 +53,20 @@ struct LowLevelFeatures {
 /// Descriptor length of a keypoint type (128 for SIFT, 256 for ORB).
 int DescriptorDim(KeypointType type);
 
+/// Another sampling of the same crop, for learning: its pixel centres phase input pixels off,
+/// and turned by turn_deg about the crop's centre.
+struct CropResampling {
+  cv::Point2d phase{0, 0};
+  double turn_deg = 0;
+  bool identity() const { return phase == cv::Point2d(0, 0) && turn_deg == 0; }
+};
+
 /// Extracts the features of the entity under input.mask. Throws macsi::Error on malformed
 /// input (wrong types or sizes). An empty mask region gives no features.
-/// phase shifts the crop's sampling by that many input pixels (crop.learn_phase_shifts); it
-/// applies to the enlarged, off-lattice crop only and is ignored otherwise.
+/// resampling samples the crop otherwise (crop.learn_*); it applies to an enlarged crop off the
+/// pixel lattice only and is ignored otherwise.
 LowLevelFeatures ExtractLowLevelFeatures(const AppearanceInput& input, const AppearanceConfig& config,
-                                         cv::Point2d phase = {0, 0});
+                                         const CropResampling& resampling = {});
 
 /// The features whose position in the input image falls on a nonzero pixel of mask (inside =
 /// true) or on a zero pixel (inside = false); adjacency and keypoint-superpixel links are

@@ -158,11 +158,14 @@ TEST(AppearanceModelTest, SameViewReinforcesOtherViewCreates) {
   EXPECT_GT(s.memory_bytes, 0u);
 }
 
-TEST(AppearanceModelTest, PhaseShiftedLearningMatchesASubPixelMoveBetter) {
-  // small objects in a frame (enlarged crops), seen again a fraction of a pixel away: a view
-  // learned with its phase-shifted resamplings matches them better, and is chosen as before
+TEST(AppearanceModelTest, ResampledLearningMatchesASmallMoveBetter) {
+  // small objects in a frame (enlarged crops), seen again a fraction of a pixel away and turned
+  // a little: a view learned with its other samplings (half a pixel off, turned) matches them
+  // better, and is chosen as before
   AppearanceConfig shifted_cfg;
   shifted_cfg.crop.learn_phase_shifts = 3;
+  shifted_cfg.crop.learn_turns_deg = 15;
+  shifted_cfg.crop.learn_turn_steps = 2;
   double plain_sum = 0, shifted_sum = 0;
   for (uint64_t seed : {21, 22, 23}) {
     const SyntheticObject big = MakeSyntheticObject(seed, 256);
@@ -177,9 +180,11 @@ TEST(AppearanceModelTest, PhaseShiftedLearningMatchesASubPixelMoveBetter) {
     EXPECT_TRUE(a.new_view && b.new_view);
     EXPECT_EQ(shifted.ViewsOfLabel("toy"), 1);
     EXPECT_GT(shifted.Stats().mid_words, plain.Stats().mid_words);
-    const SyntheticObject moved = WarpObject(o, 0, 1.0, {0.3f, 0.6f}, 1, seed);
-    plain_sum += plain.Recognize(In(moved)).views.at(0).likelihood;
-    shifted_sum += shifted.Recognize(In(moved)).views.at(0).likelihood;
+    for (double turn : {0.0, 12.0}) {
+      const SyntheticObject moved = WarpObject(o, turn, 1.0, {0.3f, 0.6f}, 1, seed);
+      plain_sum += plain.Recognize(In(moved)).views.at(0).likelihood;
+      shifted_sum += shifted.Recognize(In(moved)).views.at(0).likelihood;
+    }
   }
   EXPECT_GT(shifted_sum, plain_sum) << "plain " << plain_sum << ", shifted " << shifted_sum;
 }

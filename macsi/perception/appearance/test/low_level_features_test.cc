@@ -84,7 +84,7 @@ TEST(LowLevelFeaturesTest, PhaseShiftResamplesAnEnlargedCropOnly) {
   const auto [frame, mask] = InFrame(o, cv::Rect(300, 200, 72, 72), cv::Scalar(0, 0, 0), false);
   AppearanceConfig cfg;
   const LowLevelFeatures plain = ExtractLowLevelFeatures({frame, mask, {}}, cfg);
-  const LowLevelFeatures shifted = ExtractLowLevelFeatures({frame, mask, {}}, cfg, {0.5, 0.5});
+  const LowLevelFeatures shifted = ExtractLowLevelFeatures({frame, mask, {}}, cfg, {{0.5, 0.5}});
   ASSERT_GT(plain.keypoints.size(), 20u);
   ASSERT_GT(shifted.keypoints.size(), 20u);
   EXPECT_FALSE(plain.keypoints.size() == shifted.keypoints.size() &&
@@ -94,10 +94,33 @@ TEST(LowLevelFeaturesTest, PhaseShiftResamplesAnEnlargedCropOnly) {
   for (const Keypoint& k : shifted.keypoints) EXPECT_TRUE(near_mask.at<uint8_t>(cvRound(k.y), cvRound(k.x)));
   // a crop that is not enlarged ignores the phase
   const LowLevelFeatures big = ExtractLowLevelFeatures({o.bgr, o.mask, {}}, cfg);
-  const LowLevelFeatures big_shifted = ExtractLowLevelFeatures({o.bgr, o.mask, {}}, cfg, {0.5, 0.5});
+  const LowLevelFeatures big_shifted = ExtractLowLevelFeatures({o.bgr, o.mask, {}}, cfg, {{0.5, 0.5}});
   ASSERT_EQ(big.keypoints.size(), big_shifted.keypoints.size());
   EXPECT_EQ(cv::norm(big.descriptors, big_shifted.descriptors, cv::NORM_INF), 0);
   cfg.crop.learn_phase_shifts = 4;
+  EXPECT_THROW(cfg.Validate(), Error);
+}
+
+TEST(LowLevelFeaturesTest, TurnedCropHoldsTheObjectAndMapsBackOntoIt) {
+  // a crop turned by 40 degrees holds the whole object (its size grows to the turned box), and
+  // its keypoints' image positions fall back onto the object; a mirror turn gives as many
+  const auto o = MakeSyntheticObject(5, 256);
+  const auto [frame, mask] = InFrame(o, cv::Rect(200, 150, 90, 60), cv::Scalar(0, 0, 0), false);
+  AppearanceConfig cfg;
+  const LowLevelFeatures plain = ExtractLowLevelFeatures({frame, mask, {}}, cfg);
+  const LowLevelFeatures turned = ExtractLowLevelFeatures({frame, mask, {}}, cfg, {{0, 0}, 40});
+  ASSERT_GT(plain.keypoints.size(), 20u);
+  const double ratio = static_cast<double>(turned.keypoints.size()) / plain.keypoints.size();
+  EXPECT_GT(ratio, 0.6);
+  EXPECT_LT(ratio, 1.6);
+  cv::Mat near_mask;
+  cv::dilate(mask, near_mask, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(9, 9)));
+  for (const Keypoint& k : turned.keypoints) EXPECT_TRUE(near_mask.at<uint8_t>(cvRound(k.y), cvRound(k.x)));
+  for (const Superpixel& sp : turned.superpixels) EXPECT_TRUE(near_mask.at<uint8_t>(cvRound(sp.y), cvRound(sp.x)));
+  cfg.crop.learn_turns_deg = -5;
+  EXPECT_THROW(cfg.Validate(), Error);
+  cfg.crop.learn_turns_deg = 15;
+  cfg.crop.learn_turn_steps = 0;
   EXPECT_THROW(cfg.Validate(), Error);
 }
 
