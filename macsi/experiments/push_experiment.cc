@@ -50,6 +50,13 @@ caregiver::CaregiverConfig PushExperimentConfig::DefaultCaregiver() {
 appearance::AppearanceConfig PushExperimentConfig::DefaultAppearance() {
   appearance::AppearanceConfig c;
   c.recognition.new_view_likelihood = 0.10;
+  // the study asks whether a push changed the main view: a view also holds the crop sampled
+  // half a pixel off and turned by up to ±90 degrees, so that a toy slid or turned a little
+  // by the push still matches it (docs/results/experiment_iiia.md, "Views that hold their
+  // samplings"; set on the held-out seeds)
+  c.crop.learn_phase_shifts = 3;
+  c.crop.learn_turns_deg = 15;
+  c.crop.learn_turn_steps = 6;
   return c;
 }
 
@@ -928,7 +935,19 @@ json WritePushResults(const PushExperimentConfig& config, const fs::path& dir, d
                "best_known`)"
              : "the view the post image is learned as, by the same rule (a post image that starts a new view "
                "changed it, as in the paper's Fig. 7b)")
-     << ". Each object has its own appearance model; views counts its views at the end.\n";
+     << ". Each object has its own appearance model; views counts its views at the end.";
+  {
+    const appearance::CropConfig& crop = config.appearance.crop;
+    if (crop.learn_phase_shifts > 0 || crop.learn_turns_deg > 0) {
+      md << " A learned view also holds the crop sampled otherwise (`crop.learn_phase_shifts` "
+         << crop.learn_phase_shifts << ": half a pixel off";
+      if (crop.learn_turns_deg > 0)
+        md << "; turned by ±" << Fixed(crop.learn_turns_deg, 0) << "° up to ±"
+           << Fixed(crop.learn_turns_deg * crop.learn_turn_steps, 0) << "°";
+      md << "), so that the object slid or turned a little still matches it.";
+    }
+  }
+  md << "\n";
   md << "\nPaper (§III-A, Fig. 9, 13): z displacement negligible; the red bear's main view changes in < 5 % of "
         "pushes, the train's, chicken's and cubes' in > 60 %, the gray dog's and the bottle's in 20–30 %; median "
         "y displacement > 0.3 m: spherical (rolls), 0.15–0.3 m: cylinder or wheels (rolls along an axis), "

@@ -84,7 +84,10 @@ struct PushExperimentConfig {
   /// learned from it a moment before with a likelihood of about 0.1–0.2 (slid 80 mm: median
   /// 0.12, quartiles 0.09–0.15; `macsi bench appearance-stability`), so that at 0.25 every
   /// pre and post image would start a view of its own (2 views a push) and the main view would
-  /// change at random among near-identical views.
+  /// change at random among near-identical views. And crop.learn_phase_shifts 3,
+  /// learn_turns_deg 15, learn_turn_steps 6: a learned view also holds the crop sampled half a
+  /// pixel off and turned by ±15° … ±90°, which raises the same side's slid-80-mm match to
+  /// 0.15 (0.87 of the images at 0.10 or more) and leaves another side's at 0.05.
   appearance::AppearanceConfig appearance = DefaultAppearance();
   StillSceneConfig still;
   /// Where the caregiver puts the objects: x in [0.37, 0.45] m, y in [-0.13, -0.03] m (robot
@@ -102,8 +105,8 @@ struct PushExperimentConfig {
 /// Reads a YAML file of the config (every key optional; unknown keys are an error). The keys are
 /// the fields above; rolling thresholds as rolling_free_m and rolling_axis_m; `caregiver`,
 /// `action`, `body` and `appearance` maps as their modules read them (an `appearance` map
-/// overrides the experiment's appearance defaults above: new_view_likelihood stays 0.10 unless
-/// the map sets it).
+/// overrides the experiment's appearance defaults above: new_view_likelihood and the crop's
+/// learn_* samplings stay as above unless the map sets them).
 PushExperimentConfig ReadPushExperimentConfig(const std::filesystem::path& path);
 nlohmann::json ToJson(const PushExperimentConfig& config);
 

@@ -216,9 +216,17 @@ TEST_F(PushExperimentTest, AppearanceMapStartsFromTheExperimentsDefaults) {
   EXPECT_EQ(ca.trials, 3);
   EXPECT_EQ(ca.appearance.crop.size_px, 96);
   EXPECT_EQ(ca.appearance.recognition.new_view_likelihood, own);
+  // the study's views hold their other samplings unless the map turns them off
+  EXPECT_EQ(ca.appearance.crop.learn_phase_shifts, 3);
+  EXPECT_EQ(ca.appearance.crop.learn_turns_deg, 15);
+  EXPECT_EQ(ca.appearance.crop.learn_turn_steps, 6);
+  EXPECT_EQ(appearance::AppearanceConfig{}.crop.learn_phase_shifts, 0);
   const fs::path b = *root_ / "appearance_b.yaml";
-  WriteFileAtomic(b, "appearance:\n  recognition:\n    new_view_likelihood: 0.3\n");
-  EXPECT_EQ(ReadPushExperimentConfig(b).appearance.recognition.new_view_likelihood, 0.3);
+  WriteFileAtomic(b, "appearance:\n  recognition:\n    new_view_likelihood: 0.3\n  crop:\n    learn_turns_deg: 0\n");
+  const PushExperimentConfig cb = ReadPushExperimentConfig(b);
+  EXPECT_EQ(cb.appearance.recognition.new_view_likelihood, 0.3);
+  EXPECT_EQ(cb.appearance.crop.learn_turns_deg, 0);
+  EXPECT_EQ(cb.appearance.crop.learn_phase_shifts, 3);
 }
 
 // The rule of the main view after a push is read from the config and checked.
