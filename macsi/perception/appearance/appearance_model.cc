@@ -205,21 +205,21 @@ Recognition AppearanceModel::RecognizeFiltered(const LowLevelFeatures& f,
 LearnOutcome AppearanceModel::Learn(const AppearanceInput& input, std::string_view label) {
   const LowLevelFeatures f = Extract(input);
   static const cv::Point2d kPhases[3] = {{0.5, 0}, {0, 0.5}, {0.5, 0.5}};
-  std::vector<LowLevelFeatures> shifted;
+  std::vector<LowLevelFeatures> resampled;
   const CropConfig& c = config_.crop;
-  for (int k = 0; k < c.learn_phase_shifts; ++k) shifted.push_back(ExtractLowLevelFeatures(input, config_, {kPhases[k]}));
+  for (int k = 0; k < c.learn_phase_shifts; ++k) resampled.push_back(ExtractLowLevelFeatures(input, config_, {kPhases[k]}));
   if (c.learn_turns_deg > 0)
     for (int k = 1; k <= c.learn_turn_steps; ++k)
       for (double sign : {-1.0, 1.0})
-        shifted.push_back(ExtractLowLevelFeatures(input, config_, {{0, 0}, sign * k * c.learn_turns_deg}));
-  return LearnFeatures(f, shifted, label);
+        resampled.push_back(ExtractLowLevelFeatures(input, config_, {{0, 0}, sign * k * c.learn_turns_deg}));
+  return LearnFeatures(f, resampled, label);
 }
 
 LearnOutcome AppearanceModel::Learn(const LowLevelFeatures& f, std::string_view label) {
   return LearnFeatures(f, {}, label);
 }
 
-LearnOutcome AppearanceModel::LearnFeatures(const LowLevelFeatures& f, const std::vector<LowLevelFeatures>& shifted,
+LearnOutcome AppearanceModel::LearnFeatures(const LowLevelFeatures& f, const std::vector<LowLevelFeatures>& resampled,
                                             std::string_view label) {
   LearnOutcome out;
   out.features = f.num_features();
@@ -254,7 +254,7 @@ LearnOutcome AppearanceModel::LearnFeatures(const LowLevelFeatures& f, const std
     }
   }
 
-  // quantise with word creation: the image and its phase-shifted resamplings
+  // quantise with word creation: the crop, then its other samplings into the same counts
   SparseCounts acc;
   auto quantise = [&](const LowLevelFeatures& g) {
     FeatureWords words;
@@ -282,7 +282,7 @@ LearnOutcome AppearanceModel::LearnFeatures(const LowLevelFeatures& f, const std
   };
   quantise(f);
   MACSI_CHECK(!acc.empty());
-  for (const LowLevelFeatures& g : shifted) quantise(g);
+  for (const LowLevelFeatures& g : resampled) quantise(g);
 
   if (entity < 0) {
     entity = static_cast<int64_t>(entities_.size());

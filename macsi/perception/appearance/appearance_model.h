@@ -239,9 +239,9 @@ class AppearanceModel {
 
   /// Features of a region holding several connected entities (larger crop).
   LowLevelFeatures ExtractWhole(const AppearanceInput& input) const;
-  /// Learn, with the features of phase-shifted resamplings of the same image added to the view
-  /// it chooses (crop.learn_phase_shifts).
-  LearnOutcome LearnFeatures(const LowLevelFeatures& f, const std::vector<LowLevelFeatures>& shifted,
+  /// Learn, with the features of other samplings of the same crop added to the view that f
+  /// chooses (crop.learn_phase_shifts, learn_turns_deg).
+  LearnOutcome LearnFeatures(const LowLevelFeatures& f, const std::vector<LowLevelFeatures>& resampled,
                              std::string_view label);
   FeatureWords QueryWords(const LowLevelFeatures& f) const;
   Query PrepareQuery(const LowLevelFeatures& f) const;
