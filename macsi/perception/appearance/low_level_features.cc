@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -56,18 +57,20 @@ cv::Mat UnpackBits(const cv::Mat& binary) {
   return out;
 }
 
-// Where the crop lies in the input image: crop position (cx, cy) sits at input position
-// to_image * (cx, cy, 1).
+// Where the crop lies in the input image: an axis-aligned crop's pixel c sits at input position
+// origin + (c + 0.5) / scale - 0.5; a resampled one's crop position at to_image * (c, 1).
 struct CropFrame {
-  cv::Matx23d to_image = cv::Matx23d(1, 0, 0, 0, 1, 0);
-  // an axis-aligned crop: crop pixel c at origin + (c + 0.5) / scale - 0.5
-  static CropFrame Aligned(cv::Point2d origin, double scale) {
-    return {cv::Matx23d(1 / scale, 0, origin.x + 0.5 / scale - 0.5, 0, 1 / scale, origin.y + 0.5 / scale - 0.5)};
-  }
+  cv::Point2d origin;  // input position of an axis-aligned crop's corner, pixels
+  double scale = 1;    // crop pixels per input pixel
+  std::optional<cv::Matx23d> to_image;  // set for a turned or shifted resampling
   cv::Point2f ToImage(float cx, float cy) const {
-    const cv::Matx23d& a = to_image;
-    return {static_cast<float>(a(0, 0) * cx + a(0, 1) * cy + a(0, 2)),
-            static_cast<float>(a(1, 0) * cx + a(1, 1) * cy + a(1, 2))};
+    if (to_image) {
+      const cv::Matx23d& a = *to_image;
+      return {static_cast<float>(a(0, 0) * cx + a(0, 1) * cy + a(0, 2)),
+              static_cast<float>(a(1, 0) * cx + a(1, 1) * cy + a(1, 2))};
+    }
+    return {static_cast<float>(origin.x + (cx + 0.5) / scale - 0.5),
+            static_cast<float>(origin.y + (cy + 0.5) / scale - 0.5)};
   }
 };
 
@@ -237,7 +240,8 @@ LowLevelFeatures ExtractLowLevelFeatures(const AppearanceInput& input, const App
     const int u0 = static_cast<int>(std::floor(roi.x * scale)), v0 = static_cast<int>(std::floor(roi.y * scale));
     const int u1 = static_cast<int>(std::ceil(roi.br().x * scale)), v1 = static_cast<int>(std::ceil(roi.br().y * scale));
     const cv::Size crop_size(std::max(1, u1 - u0), std::max(1, v1 - v0));
-    frame = CropFrame::Aligned({u0 / scale, v0 / scale}, scale);
+    frame.origin = {u0 / scale, v0 / scale};
+    frame.scale = scale;
     const cv::Matx23d to_crop(scale, 0, 0.5 * scale - 0.5 - u0, 0, scale, 0.5 * scale - 0.5 - v0);
     cv::warpAffine(colour(image), crop_bgr, to_crop, crop_size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
     cv::warpAffine(mask, crop_mask, to_crop, crop_size, cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(0));
@@ -253,15 +257,17 @@ LowLevelFeatures ExtractLowLevelFeatures(const AppearanceInput& input, const App
     const double rcx = roi.width / 2.0 - 0.5 + resampling.phase.x, rcy = roi.height / 2.0 - 0.5 + resampling.phase.y;
     const double a = c / s, b = -sn / s, d = sn / s, e = c / s;
     const cv::Matx23d from_crop(a, b, rcx - a * ccx - b * ccy, d, e, rcy - d * ccx - e * ccy);
-    frame.to_image = from_crop;
-    frame.to_image(0, 2) += roi.x;
-    frame.to_image(1, 2) += roi.y;
+    cv::Matx23d to_image = from_crop;
+    to_image(0, 2) += roi.x;
+    to_image(1, 2) += roi.y;
+    frame.to_image = to_image;
     const cv::Mat bgr = colour(image(roi));
     cv::warpAffine(bgr, crop_bgr, from_crop, crop_size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
     cv::warpAffine(mask(roi), crop_mask, from_crop, crop_size, cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
                    cv::BORDER_CONSTANT, cv::Scalar(0));
   } else {
-    frame = CropFrame::Aligned({static_cast<double>(roi.x), static_cast<double>(roi.y)}, scale);
+    frame.origin = {static_cast<double>(roi.x), static_cast<double>(roi.y)};
+    frame.scale = scale;
     const cv::Size crop_size(std::max(1, static_cast<int>(std::lround(roi.width * scale))),
                              std::max(1, static_cast<int>(std::lround(roi.height * scale))));
     const int interp = scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR;
