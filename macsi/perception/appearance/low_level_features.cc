@@ -248,14 +248,13 @@ LowLevelFeatures ExtractLowLevelFeatures(const AppearanceInput& input, const App
   } else if (!resampling.identity() && scale > 1) {
     // the crop sampled phase input pixels off and turned by turn_deg about its centre: crop
     // position u sits at roi position rc + phase + R (u - cc) / scale (rc, cc: the centres)
-    const double s = scale;
     const double t = resampling.turn_deg * CV_PI / 180, c = std::cos(t), sn = std::sin(t);
-    const double w = roi.width * s, h = roi.height * s;
+    const double w = roi.width * scale, h = roi.height * scale;
     const cv::Size crop_size(std::max(1, static_cast<int>(std::lround(std::abs(c) * w + std::abs(sn) * h))),
                              std::max(1, static_cast<int>(std::lround(std::abs(sn) * w + std::abs(c) * h))));
     const double ccx = crop_size.width / 2.0 - 0.5, ccy = crop_size.height / 2.0 - 0.5;
     const double rcx = roi.width / 2.0 - 0.5 + resampling.phase.x, rcy = roi.height / 2.0 - 0.5 + resampling.phase.y;
-    const double a = c / s, b = -sn / s, d = sn / s, e = c / s;
+    const double a = c / scale, b = -sn / scale, d = sn / scale, e = c / scale;
     const cv::Matx23d from_crop(a, b, rcx - a * ccx - b * ccy, d, e, rcy - d * ccx - e * ccy);
     cv::Matx23d to_image = from_crop;
     to_image(0, 2) += roi.x;

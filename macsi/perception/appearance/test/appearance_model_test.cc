@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -170,10 +171,7 @@ TEST(AppearanceModelTest, ResampledLearningMatchesASmallMoveBetter) {
   for (uint64_t seed : {21, 22, 23}) {
     const SyntheticObject big = MakeSyntheticObject(seed, 256);
     SyntheticObject o;
-    o.bgr = cv::Mat(480, 640, CV_8UC3, cv::Scalar(0, 0, 0));
-    o.mask = cv::Mat(480, 640, CV_8UC1, cv::Scalar(0));
-    cv::resize(big.bgr, o.bgr(cv::Rect(300, 200, 72, 72)), cv::Size(72, 72), 0, 0, cv::INTER_AREA);
-    cv::resize(big.mask, o.mask(cv::Rect(300, 200, 72, 72)), cv::Size(72, 72), 0, 0, cv::INTER_NEAREST);
+    std::tie(o.bgr, o.mask) = testing::InFrame(big, cv::Rect(300, 200, 72, 72), cv::Scalar(0, 0, 0), false);
     AppearanceModel plain, shifted(shifted_cfg);
     const LearnOutcome a = plain.Learn(In(o), "toy");
     const LearnOutcome b = shifted.Learn(In(o), "toy");

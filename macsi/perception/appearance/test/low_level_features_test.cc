@@ -16,18 +16,16 @@ namespace {
 using testing::MakeSyntheticObject;
 using testing::SyntheticObject;
 
-// A 640x480 frame holding object o shrunk into rectangle at, and its mask. masked: only the
-// object's masked pixels are pasted over the background (else its whole square).
-std::pair<cv::Mat, cv::Mat> InFrame(const SyntheticObject& o, const cv::Rect& at, const cv::Scalar& background,
-                                    bool masked) {
-  cv::Mat frame(480, 640, CV_8UC3, background), mask(480, 640, CV_8UC1, cv::Scalar(0));
-  cv::Mat small_bgr, small_mask;
-  cv::resize(o.bgr, small_bgr, at.size(), 0, 0, cv::INTER_AREA);
-  cv::resize(o.mask, small_mask, at.size(), 0, 0, cv::INTER_NEAREST);
-  if (masked) small_bgr.copyTo(frame(at), small_mask);
-  else small_bgr.copyTo(frame(at));
-  small_mask.copyTo(mask(at));
-  return {frame, mask};
+using testing::InFrame;
+
+// Every keypoint (and superpixel) of f lies in the input image within 4 px of mask.
+void ExpectNearMask(const LowLevelFeatures& f, const cv::Mat& mask) {
+  cv::Mat near_mask;
+  cv::dilate(mask, near_mask, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(9, 9)));
+  for (const Keypoint& k : f.keypoints)
+    EXPECT_TRUE(near_mask.at<uint8_t>(cvRound(k.y), cvRound(k.x))) << "keypoint at " << k.x << "," << k.y;
+  for (const Superpixel& sp : f.superpixels)
+    EXPECT_TRUE(near_mask.at<uint8_t>(cvRound(sp.y), cvRound(sp.x))) << "superpixel at " << sp.x << "," << sp.y;
 }
 
 TEST(LowLevelFeaturesTest, FeaturesLieOnTheMask) {
@@ -89,9 +87,7 @@ TEST(LowLevelFeaturesTest, PhaseShiftResamplesAnEnlargedCropOnly) {
   ASSERT_GT(shifted.keypoints.size(), 20u);
   EXPECT_FALSE(plain.keypoints.size() == shifted.keypoints.size() &&
                cv::norm(plain.descriptors, shifted.descriptors, cv::NORM_INF) == 0);
-  cv::Mat near_mask;
-  cv::dilate(mask, near_mask, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(9, 9)));
-  for (const Keypoint& k : shifted.keypoints) EXPECT_TRUE(near_mask.at<uint8_t>(cvRound(k.y), cvRound(k.x)));
+  ExpectNearMask(shifted, mask);
   // a crop that is not enlarged ignores the phase
   const LowLevelFeatures big = ExtractLowLevelFeatures({o.bgr, o.mask, {}}, cfg);
   const LowLevelFeatures big_shifted = ExtractLowLevelFeatures({o.bgr, o.mask, {}}, cfg, {{0.5, 0.5}});
@@ -103,7 +99,7 @@ TEST(LowLevelFeaturesTest, PhaseShiftResamplesAnEnlargedCropOnly) {
 
 TEST(LowLevelFeaturesTest, TurnedCropHoldsTheObjectAndMapsBackOntoIt) {
   // a crop turned by 40 degrees holds the whole object (its size grows to the turned box), and
-  // its keypoints' image positions fall back onto the object; a mirror turn gives as many
+  // its keypoints' and superpixels' image positions fall back onto the object
   const auto o = MakeSyntheticObject(5, 256);
   const auto [frame, mask] = InFrame(o, cv::Rect(200, 150, 90, 60), cv::Scalar(0, 0, 0), false);
   AppearanceConfig cfg;
@@ -113,10 +109,7 @@ TEST(LowLevelFeaturesTest, TurnedCropHoldsTheObjectAndMapsBackOntoIt) {
   const double ratio = static_cast<double>(turned.keypoints.size()) / plain.keypoints.size();
   EXPECT_GT(ratio, 0.6);
   EXPECT_LT(ratio, 1.6);
-  cv::Mat near_mask;
-  cv::dilate(mask, near_mask, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(9, 9)));
-  for (const Keypoint& k : turned.keypoints) EXPECT_TRUE(near_mask.at<uint8_t>(cvRound(k.y), cvRound(k.x)));
-  for (const Superpixel& sp : turned.superpixels) EXPECT_TRUE(near_mask.at<uint8_t>(cvRound(sp.y), cvRound(sp.x)));
+  ExpectNearMask(turned, mask);
   cfg.crop.learn_turns_deg = -5;
   EXPECT_THROW(cfg.Validate(), Error);
   cfg.crop.learn_turns_deg = 15;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -61,6 +62,20 @@ inline SyntheticObject MakeSyntheticObject(uint64_t seed, int size = 128) {
   }
   canvas.copyTo(o.bgr, o.mask);
   return o;
+}
+
+// A 640x480 frame holding object o shrunk into rectangle at, and its mask. masked: only the
+// object's masked pixels are pasted over the background (else its whole square).
+inline std::pair<cv::Mat, cv::Mat> InFrame(const SyntheticObject& o, const cv::Rect& at, const cv::Scalar& background,
+                                           bool masked) {
+  cv::Mat frame(480, 640, CV_8UC3, background), mask(480, 640, CV_8UC1, cv::Scalar(0));
+  cv::Mat small_bgr, small_mask;
+  cv::resize(o.bgr, small_bgr, at.size(), 0, 0, cv::INTER_AREA);
+  cv::resize(o.mask, small_mask, at.size(), 0, 0, cv::INTER_NEAREST);
+  if (masked) small_bgr.copyTo(frame(at), small_mask);
+  else small_bgr.copyTo(frame(at));
+  small_mask.copyTo(mask(at));
+  return {frame, mask};
 }
 
 // A new view of an object: rotation (degrees), scale and shift (pixels) about the centre, plus
