@@ -6,6 +6,8 @@
 //    at least 3 COIL views stay shared, rarer ones become specific to each replica, as new
 //    objects bring new specific words);
 //  - dictionary insertion at growing sizes (sub-linear), against an exact linear scan;
+//  - the approximate nearest-word search's recall against the exact scan, per search budget,
+//    on RootSIFT descriptors of COIL-20 (synthetic objects without the shared data);
 //  - memory per stored view (counters).
 #include <benchmark/benchmark.h>
 
@@ -215,6 +217,65 @@ void BM_DictionaryExactScan(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(d.NearestExact(probe.data()));
 }
 BENCHMARK(BM_DictionaryExactScan)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+
+// Recall of the nearest-word search with a budget of state.range(0) leaf points per forest: a
+// keypoint dictionary learned from the descriptors of the training images (as a model learns
+// them, with that budget), probed with the held-out images' descriptors. recall_at_1: share of
+// probes whose found nearest word is the exact one; distance_ratio: found / exact distance, mean.
+void BM_DictionaryRecall(benchmark::State& state) {
+  struct Data {
+    std::vector<cv::Mat> train, probe;  // descriptors per image
+  };
+  static const std::unique_ptr<Data> data = [] {
+    cv::setNumThreads(1);
+    auto d = std::make_unique<Data>();
+    const AppearanceConfig cfg;
+    auto add = [&](const AppearanceInput& in, bool train) {
+      const LowLevelFeatures f = ExtractLowLevelFeatures(in, cfg);
+      if (!f.descriptors.empty()) (train ? d->train : d->probe).push_back(f.descriptors.clone());
+    };
+    if (const auto dir = testing::CoilDir()) {
+      const ObjectDataset ds = ListObjectDataset(*dir, DatasetLayout::kCoil, 9);
+      for (const DatasetImage& img : ds.images) {
+        AppearanceInput in;
+        ReadDatasetImage(img, ds.layout, &in.bgr, &in.mask);
+        if (img.train || img.view_index % 9 == 4) add(in, img.train);
+      }
+    } else {
+      for (int i = 0; i < 40; ++i) {
+        const auto o = testing::MakeSyntheticObject(2000 + i);
+        add({o.bgr, o.mask, {}}, true);
+        const auto v = testing::WarpObject(o, 15, 1.0, {2, 2}, 3, i);
+        add({v.bgr, v.mask, {}}, false);
+      }
+    }
+    return d;
+  }();
+  AppearanceConfig cfg;
+  cfg.dictionary.max_checks = static_cast<int>(state.range(0));
+  IncrementalDictionary dict(128, cfg.dictionary.sift_word_radius, cfg.dictionary, 1);
+  for (const cv::Mat& m : data->train)
+    for (int r = 0; r < m.rows; ++r) dict.Learn(m.ptr<float>(r));
+  int64_t probes = 0, hits = 0;
+  double ratio = 0;
+  for (const cv::Mat& m : data->probe)
+    for (int r = 0; r < m.rows; ++r) {
+      const WordMatch exact = dict.NearestExact(m.ptr<float>(r));
+      const std::vector<WordMatch> found = dict.Nearest(m.ptr<float>(r), 1);
+      ++probes;
+      hits += !found.empty() && found[0].word == exact.word;
+      ratio += found.empty() || exact.distance <= 0 ? 1.0 : found[0].distance / exact.distance;
+    }
+  size_t i = 0;
+  const cv::Mat& first = data->probe.front();
+  for (auto _ : state) benchmark::DoNotOptimize(dict.Nearest(first.ptr<float>(static_cast<int>(i++ % first.rows)), 3));
+  state.counters["words"] = dict.size();
+  state.counters["forests"] = dict.num_forests();
+  state.counters["recall_at_1"] = static_cast<double>(hits) / std::max<int64_t>(1, probes);
+  state.counters["distance_ratio"] = ratio / std::max<int64_t>(1, probes);
+  state.counters["probes"] = static_cast<double>(probes);
+}
+BENCHMARK(BM_DictionaryRecall)->Arg(48)->Arg(128)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMicrosecond)->Iterations(2000);
 
 }  // namespace
 }  // namespace macsi::appearance
