@@ -81,7 +81,9 @@ struct DictionaryConfig {
   double colour_word_radius = 7;   ///< CIELab distance (L in 0..100, a and b in -128..127)
   int linear_block = 128;          ///< words not yet in a k-d forest (scanned linearly) at most
   int trees = 4;                   ///< randomised k-d trees per forest
-  int max_checks = 48;             ///< leaf points examined per forest and query (approximate search)
+  /// leaf points examined per forest and query (approximate search); 1024 finds the exact nearest
+  /// RootSIFT word for 98.8 % of COIL-20 descriptors, 48 for 67.6 % (BM_DictionaryRecall)
+  int max_checks = 1024;
   int leaf_size = 8;               ///< points per k-d leaf
 };
 
