@@ -26,6 +26,7 @@ namespace {
 
 struct Fixture {
   AppearanceModel model;
+  std::vector<std::pair<AppearanceInput, std::string>> training;  // the views learned, labelled
   std::vector<AppearanceInput> queries;  // held-out 128×128 views
   bool coil = false;
 };
@@ -41,17 +42,18 @@ const Fixture& Get() {
       for (const DatasetImage& img : ds.images) {
         AppearanceInput in;
         ReadDatasetImage(img, ds.layout, &in.bgr, &in.mask);
-        if (img.train) f->model.Learn(in, img.label);
+        if (img.train) f->training.push_back({in, img.label});
         else if (img.view_index % 9 == 4) f->queries.push_back(in);
       }
     } else {
       for (int i = 0; i < 20; ++i) {
         const auto o = testing::MakeSyntheticObject(1000 + i);
-        f->model.Learn({o.bgr, o.mask, {}}, "obj" + std::to_string(i));
+        f->training.push_back({{o.bgr, o.mask, {}}, "obj" + std::to_string(i)});
         const auto v = testing::WarpObject(o, 15, 1.0, {2, 2}, 3, i);
         f->queries.push_back({v.bgr, v.mask, {}});
       }
     }
+    for (const auto& [in, label] : f->training) f->model.Learn(in, label);
     return f;
   }();
   return *fixture;
@@ -219,41 +221,31 @@ void BM_DictionaryExactScan(benchmark::State& state) {
 BENCHMARK(BM_DictionaryExactScan)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
 // Recall of the nearest-word search with a budget of state.range(0) leaf points per forest: a
-// keypoint dictionary learned from the descriptors of the training images (as a model learns
-// them, with that budget), probed with the held-out images' descriptors. recall_at_1: share of
+// keypoint dictionary learned from the descriptors of the fixture's training views (as a model
+// learns them, with that budget), probed with its held-out views' descriptors. recall_at_1: share of
 // probes whose found nearest word is the exact one; distance_ratio: found / exact distance, mean.
 void BM_DictionaryRecall(benchmark::State& state) {
-  struct Data {
-    std::vector<cv::Mat> train, probe;  // descriptors per image
+  struct Descriptors {
+    std::vector<cv::Mat> train, probe;  // per image: the training views', the held-out views'
   };
-  static const std::unique_ptr<Data> data = [] {
-    cv::setNumThreads(1);
-    auto d = std::make_unique<Data>();
-    const AppearanceConfig cfg;
-    auto add = [&](const AppearanceInput& in, bool train) {
-      const LowLevelFeatures f = ExtractLowLevelFeatures(in, cfg);
-      if (!f.descriptors.empty()) (train ? d->train : d->probe).push_back(f.descriptors.clone());
+  static const std::unique_ptr<Descriptors> data = [] {
+    const Fixture& f = Get();
+    auto d = std::make_unique<Descriptors>();
+    auto add = [&](const AppearanceInput& in, std::vector<cv::Mat>* out) {
+      const LowLevelFeatures features = f.model.Extract(in);
+      if (!features.descriptors.empty()) out->push_back(features.descriptors.clone());
     };
-    if (const auto dir = testing::CoilDir()) {
-      const ObjectDataset ds = ListObjectDataset(*dir, DatasetLayout::kCoil, 9);
-      for (const DatasetImage& img : ds.images) {
-        AppearanceInput in;
-        ReadDatasetImage(img, ds.layout, &in.bgr, &in.mask);
-        if (img.train || img.view_index % 9 == 4) add(in, img.train);
-      }
-    } else {
-      for (int i = 0; i < 40; ++i) {
-        const auto o = testing::MakeSyntheticObject(2000 + i);
-        add({o.bgr, o.mask, {}}, true);
-        const auto v = testing::WarpObject(o, 15, 1.0, {2, 2}, 3, i);
-        add({v.bgr, v.mask, {}}, false);
-      }
-    }
+    for (const auto& [in, label] : f.training) add(in, &d->train);
+    for (const AppearanceInput& in : f.queries) add(in, &d->probe);
     return d;
   }();
+  if (data->train.empty() || data->probe.empty()) {
+    state.SkipWithError("no keypoint descriptors");
+    return;
+  }
   AppearanceConfig cfg;
   cfg.dictionary.max_checks = static_cast<int>(state.range(0));
-  IncrementalDictionary dict(128, cfg.dictionary.sift_word_radius, cfg.dictionary, 1);
+  IncrementalDictionary dict(data->train.front().cols, cfg.dictionary.sift_word_radius, cfg.dictionary, 1);
   for (const cv::Mat& m : data->train)
     for (int r = 0; r < m.rows; ++r) dict.Learn(m.ptr<float>(r));
   int64_t probes = 0, hits = 0;
